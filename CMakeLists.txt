@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.20)
+# C is enabled because Debian's VTK links MPI, whose CMake module wants it.
+project(FaceTransfer VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(FACETRANSFER_BUILD_GUI "Build the Qt/VTK desktop app" ON)
+option(FACETRANSFER_BUILD_TESTS "Build the tests" ON)
+option(FACETRANSFER_SANITIZE "Build with ASan + UBSan" OFF)
+
+if(FACETRANSFER_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The version shown by --version: the project's, plus git describe when built from git.
+set(FACETRANSFER_VERSION_STRING ${PROJECT_VERSION})
+find_package(Git QUIET)
+if(GIT_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/.git)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE FT_GIT_DESCRIBE
+    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(FT_GIT_DESCRIBE)
+    set(FACETRANSFER_VERSION_STRING "${PROJECT_VERSION}+g${FT_GIT_DESCRIBE}")
+  endif()
+endif()
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenMesh REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(lib)
+add_subdirectory(app)
+add_subdirectory(bench)
+if(FACETRANSFER_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,36 @@
+// glTF 2.0 in and out (through tinygltf). A base with morph targets becomes a
+// BaseModel; a target mesh gets one morph target per transferred pose and,
+// optionally, an animation of the morph weights.
+#pragma once
+#include "facetransfer/base_model.h"
+#include "facetransfer/mesh.h"
+#include <string>
+#include <vector>
+
+namespace ft {
+
+/// The first mesh of the default scene (all its primitives, node transform
+/// baked) as a Mesh. Vertices of the primitives are concatenated in order.
+Mesh readGltfMesh(const std::string& path);
+
+/// Mesh + morph targets (names from mesh.extras.targetNames, else
+/// "target_<i>") + every animation of the morph weights as a Sequence.
+/// \throw InputError if there are no morph targets.
+BaseModel readGltfBase(const std::string& path);
+
+struct WeightsAnimation {
+  std::string name = "FaceTransfer";
+  std::vector<double> times;                ///< seconds
+  std::vector<std::vector<double>> weights;  ///< [key][target]
+  bool step = false;                         ///< STEP instead of LINEAR
+};
+
+/// Writes `mesh` at `neutral` positions with one morph target per entry of
+/// `targets` (displacements, same vertex count), named in
+/// mesh.extras.targetNames, and the animation if given. .glb or .gltf by
+/// extension (a .gltf embeds its buffer as a data URI). Atomic write.
+void writeGltf(const std::string& path, const Mesh& mesh, const Points& neutral,
+               const std::vector<std::string>& targetNames,
+               const std::vector<Points>& targets, const WeightsAnimation* animation = nullptr);
+
+}  // namespace ft

@@ -1,0 +1,57 @@
+// METHOD.md §5: animation on the target. Weight tracks come from a timeline
+// or from a weight-driven base sequence; frames are the target neutral plus
+// the weighted sum of the transferred poses. Vertex-driven base sequences are
+// carried over key by key, each key as a displacement from the first.
+#pragma once
+#include "facetransfer/base_model.h"
+#include "facetransfer/mesh.h"
+#include "facetransfer/progress.h"
+#include "facetransfer/timeline.h"
+#include "facetransfer/transfer.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace ft {
+
+/// Morph weights over time, one column per pose.
+struct WeightTrack {
+  std::vector<double> times;
+  std::vector<std::vector<double>> weights;  ///< [key][pose]
+  bool step = false;
+};
+
+/// The timeline sampled at every frame from 0 to its duration (inclusive).
+WeightTrack sampleTimeline(const Timeline& t, const std::vector<std::string>& poseNames);
+
+/// target neutral + sum_i w_i * poses[i], skipping zero weights.
+void evaluateFrame(const Points& neutral, const std::vector<Points>& poses,
+                   const std::vector<double>& weights, Points& out);
+
+/// Every base pose carried onto the target (target units), in base order.
+std::vector<Points> transferPoses(const TransferSetup& setup, const BaseModel& base,
+                                  const ProgressFn& progress = {});
+
+/// A vertex-driven base sequence on the target: key k's displacement from
+/// key 0, transferred (one entry per key).
+std::vector<Points> transferVertexSequence(const TransferSetup& setup, const Sequence& seq,
+                                           const ProgressFn& progress = {});
+
+struct ObjSequenceOptions {
+  std::string name = "frame";  ///< files are <name>_<frame>.obj
+  int startFrame = 1;
+  int padding = 4;
+  double fps = 30;
+};
+
+/// Writes frames 0..count-1 as <dir>/<name>_<start+i>.obj (each atomically)
+/// and <dir>/<name>.json, the manifest (frame rate, range, vertex count).
+void writeObjSequence(const std::string& dir, const Mesh& mesh, size_t count,
+                      const std::function<void(size_t, Points&)>& frame,
+                      const ObjSequenceOptions& options, const ProgressFn& progress = {});
+
+/// The name of frame i of a sequence, e.g. "frame_0001.obj".
+std::string objSequenceFileName(const ObjSequenceOptions& o, size_t i);
+
+}  // namespace ft

@@ -1,0 +1,87 @@
+// The setup for one base/target pair: everything expensive (frames, regions,
+// correspondence, weights) is computed once, after which any number of poses
+// or animation frames are carried over cheaply. The CLI, the app's timeline
+// and the benchmark all use this object.
+#pragma once
+#include "facetransfer/landmarks.h"
+#include "facetransfer/matching.h"
+#include "facetransfer/mesh.h"
+#include "facetransfer/normalize.h"
+#include "facetransfer/progress.h"
+#include "facetransfer/regions.h"
+#include <Eigen/Sparse>
+#include <memory>
+#include <string>
+
+namespace ft {
+
+enum class Method {
+  Vertex,   ///< METHOD.md §4, vertex-based transfer (the main method)
+  Cluster,  ///< METHOD.md §3, weighted clusters
+};
+const char* toString(Method m);
+Method methodFromString(const std::string& s);
+
+/// METHOD.md §3 weight w = b * exp(-a * (d / r)^p); r in normalized units.
+struct ClusterParams {
+  double radius = 0.35, a = 10, b = 0.75, p = 6;  // r: best of 0.15..1.0 on dev_remesh_id
+};
+
+struct Settings {
+  Method method = Method::Vertex;
+  ClusterParams cluster;
+  MatchMode match = MatchMode::Surface;
+  GeodesicAlgorithm geodesic = GeodesicAlgorithm::Exact;
+  bool eyelidCorrection = true;
+  int smoothDepth = 0;  ///< k-ring displacement smoothing, 0 = off (METHOD.md §4.4)
+};
+
+/// Weight of a target vertex at geodesic distance d from a landmark (§3).
+double clusterWeight(double d, const ClusterParams& p);
+
+class TransferSetup {
+public:
+  /// Builds the setup. Landmarks are validated first.
+  /// \throw InputError for unusable landmarks or meshes; Cancelled on request.
+  TransferSetup(const Mesh& base, const Landmarks& baseLandmarks, const Mesh& target,
+                const Landmarks& targetLandmarks, const Settings& settings,
+                const ProgressFn& progress = {});
+
+  /// A base displacement field (base units) as a target one (target units).
+  Points transferDisplacement(const Points& baseDisplacement) const;
+
+  /// The sparse map from base to target displacements in the common frame:
+  /// target_disp_common = M * base_disp_common (rows: target vertices).
+  const Eigen::SparseMatrix<double, Eigen::RowMajor>& map() const { return map_; }
+
+  const Frame& baseFrame() const { return baseFrame_; }
+  const Frame& targetFrame() const { return targetFrame_; }
+  const Regions& baseRegions() const { return baseRegions_; }
+  const Regions& targetRegions() const { return targetRegions_; }
+  /// Empty for the cluster method.
+  const Correspondence& correspondence() const { return correspondence_; }
+  const Settings& settings() const { return settings_; }
+  /// Per-target-vertex eyelid magnitude factor (1 outside the lid regions).
+  const std::vector<double>& eyelidFactor() const { return eyelidFactor_; }
+  /// Notes for the user (degenerate faces skipped, ...).
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+private:
+  void buildVertexMap(const Triangulation& bt, const Triangulation& tt, const ProgressFn& pf);
+  void buildClusterMap(const Triangulation& tt, const ProgressFn& pf);
+  void applySmoothing(const Triangulation& tt);
+
+  Settings settings_;
+  size_t baseCount_ = 0, targetCount_ = 0;
+  Frame baseFrame_, targetFrame_;
+  Points baseCommon_, targetCommon_;
+  std::vector<int> baseSources_, targetSources_;
+  Regions baseRegions_, targetRegions_;
+  Correspondence correspondence_;
+  std::vector<double> eyelidFactor_;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> map_;
+  Eigen::Matrix3d baseToTarget_;  ///< common-frame displacement -> target units
+  std::vector<std::string> warnings_;
+};
+
+}  // namespace ft

@@ -1,0 +1,55 @@
+// A nanoflann kd-tree over a subset of 3D points (internal).
+#pragma once
+#include "facetransfer/mesh.h"
+
+#include <nanoflann.hpp>
+#include <cstdint>
+#include <memory>
+
+namespace ft {
+
+class PointTree {
+public:
+  /// Indexes the given points (copied), remembering each one's id.
+  PointTree(Points pts, std::vector<int> ids) : cloud_{std::move(pts), std::move(ids)} {
+    if (!cloud_.pts.empty())
+      tree_ = std::make_unique<Tree>(3, cloud_, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  }
+  PointTree(const PointTree&) = delete;  // the tree keeps a reference to cloud_
+  PointTree& operator=(const PointTree&) = delete;
+  bool empty() const { return cloud_.pts.empty(); }
+
+  /// Up to k nearest: ids and squared distances, nearest first.
+  size_t nearest(const Vec3& q, size_t k, int* ids, double* d2) const {
+    if (!tree_) return 0;
+    std::vector<uint32_t> idx(k);
+    const size_t found = tree_->knnSearch(q.data(), k, idx.data(), d2);
+    for (size_t i = 0; i < found; ++i) ids[i] = cloud_.ids[idx[i]];
+    return found;
+  }
+  int nearest(const Vec3& q) const {
+    int id = -1;
+    double d2;
+    nearest(q, 1, &id, &d2);
+    return id;
+  }
+
+private:
+  struct Cloud {
+    Points pts;
+    std::vector<int> ids;
+    size_t kdtree_get_point_count() const { return pts.size(); }
+    double kdtree_get_pt(size_t i, size_t d) const { return pts[i][static_cast<int>(d)]; }
+    template <class BBox>
+    bool kdtree_get_bbox(BBox&) const { return false; }
+  };
+  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 3>;
+  Cloud cloud_;
+  std::unique_ptr<Tree> tree_;
+};
+
+/// Closest point on triangle abc to p, as barycentric weights (Ericson,
+/// Real-Time Collision Detection §5.1.5).
+std::array<double, 3> closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+}  // namespace ft

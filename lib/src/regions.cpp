@@ -1,0 +1,75 @@
+// METHOD.md §4.1: geodesic Voronoi regions. This file holds the dispatch and
+// the edge-Dijkstra variant; the exact CGAL variant is in regions_exact.cpp
+// (kept apart because CGAL's shortest path is slow to compile).
+#include "facetransfer/regions.h"
+
+#include "facetransfer/error.h"
+
+#include <limits>
+#include <queue>
+
+namespace ft {
+
+Regions dijkstraRegions(const Points& positions, const Adjacency& adj, const std::vector<int>& sources,
+                        double radius) {
+  const size_t n = positions.size();
+  Regions r;
+  r.label.assign(n, -1);
+  r.distance.assign(n, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  for (size_t s = 0; s < sources.size(); ++s) {
+    r.distance[sources[s]] = 0;
+    r.label[sources[s]] = static_cast<int>(s);
+    heap.emplace(0.0, sources[s]);
+  }
+  while (!heap.empty()) {
+    const auto [d, v] = heap.top();
+    heap.pop();
+    if (d > r.distance[v]) continue;
+    for (int k = adj.start[v]; k < adj.start[v + 1]; ++k) {
+      const int w = adj.nbr[k];
+      const double nd = d + (positions[v] - positions[w]).norm();
+      if (radius >= 0 && nd > radius) continue;
+      if (nd < r.distance[w]) {
+        r.distance[w] = nd;
+        r.label[w] = r.label[v];
+        heap.emplace(nd, w);
+      }
+    }
+  }
+  return r;
+}
+
+Regions geodesicRegions(const Points& positions, const std::vector<std::array<int, 3>>& tris,
+                        const std::vector<int>& sources, GeodesicAlgorithm algorithm,
+                        const ProgressFn& progress) {
+  report(progress, "geodesic regions", 0.0);
+  Regions r;
+  switch (algorithm) {
+    case GeodesicAlgorithm::Exact:
+      r = exactGeodesicRegions(positions, tris, sources);
+      break;
+    case GeodesicAlgorithm::Dijkstra:
+      r = dijkstraRegions(positions, vertexAdjacency(positions.size(), tris), sources);
+      break;
+  }
+  report(progress, "geodesic regions", 1.0);
+  return r;
+}
+
+const char* toString(GeodesicAlgorithm a) {
+  switch (a) {
+    case GeodesicAlgorithm::Exact: return "exact";
+    case GeodesicAlgorithm::Dijkstra: return "dijkstra";
+  }
+  return "?";
+}
+
+GeodesicAlgorithm geodesicAlgorithmFromString(const std::string& s) {
+  if (s == "exact") return GeodesicAlgorithm::Exact;
+  if (s == "dijkstra") return GeodesicAlgorithm::Dijkstra;
+  throw InputError("", "unknown geodesic algorithm '" + s + "' (use exact or dijkstra)");
+}
+
+}  // namespace ft

@@ -1,0 +1,97 @@
+#include "facetransfer/sequence.h"
+
+#include "facetransfer/error.h"
+#include "facetransfer/io.h"
+#include "parallel.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace ft {
+
+WeightTrack sampleTimeline(const Timeline& t, const std::vector<std::string>& poseNames) {
+  WeightTrack w;
+  const double fps = t.fps > 0 ? t.fps : 30;
+  const size_t frames = static_cast<size_t>(std::llround(t.duration() * fps)) + 1;
+  for (size_t f = 0; f < frames; ++f) {
+    const double time = static_cast<double>(f) / fps;
+    w.times.push_back(time);
+    w.weights.push_back(t.weightsAt(time, poseNames));
+  }
+  return w;
+}
+
+void evaluateFrame(const Points& neutral, const std::vector<Points>& poses,
+                   const std::vector<double>& weights, Points& out) {
+  out = neutral;
+  for (size_t i = 0; i < poses.size() && i < weights.size(); ++i) {
+    const double w = weights[i];
+    if (w == 0) continue;
+    const Points& d = poses[i];
+    for (size_t v = 0; v < out.size(); ++v) out[v] += w * d[v];
+  }
+}
+
+std::vector<Points> transferPoses(const TransferSetup& setup, const BaseModel& base,
+                                  const ProgressFn& progress) {
+  std::vector<Points> out;
+  out.reserve(base.poses.size());
+  for (size_t i = 0; i < base.poses.size(); ++i) {
+    report(progress, "transfer " + base.poses[i].name, i / double(base.poses.size()));
+    out.push_back(setup.transferDisplacement(base.poses[i].displacement));
+  }
+  return out;
+}
+
+std::vector<Points> transferVertexSequence(const TransferSetup& setup, const Sequence& seq,
+                                           const ProgressFn& progress) {
+  if (seq.positions.empty()) throw InputError(seq.name, "the sequence has no vertex keys");
+  std::vector<Points> out;
+  const Points& first = seq.positions.front();  // METHOD.md §2: the first frame is the neutral
+  Points d(first.size());
+  for (size_t k = 0; k < seq.positions.size(); ++k) {
+    report(progress, "transfer keys", k / double(seq.positions.size()));
+    for (size_t v = 0; v < d.size(); ++v) d[v] = seq.positions[k][v] - first[v];
+    out.push_back(setup.transferDisplacement(d));
+  }
+  return out;
+}
+
+std::string objSequenceFileName(const ObjSequenceOptions& o, size_t i) {
+  char num[32];
+  std::snprintf(num, sizeof num, "%0*lld", std::max(1, o.padding),
+                static_cast<long long>(o.startFrame) + static_cast<long long>(i));
+  return o.name + "_" + num + ".obj";
+}
+
+void writeObjSequence(const std::string& dir, const Mesh& mesh, size_t count,
+                      const std::function<void(size_t, Points&)>& frame,
+                      const ObjSequenceOptions& o, const ProgressFn& progress) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir)) throw InputError(dir, "cannot create the output folder");
+  Points p;
+  for (size_t i = 0; i < count; ++i) {
+    report(progress, "write OBJ sequence", i / double(count));
+    frame(i, p);
+    writeObj((fs::path(dir) / objSequenceFileName(o, i)).string(), mesh, p,
+             "FaceTransfer frame " + std::to_string(o.startFrame + static_cast<long long>(i)));
+  }
+  nlohmann::json m;
+  m["format"] = "facetransfer-objseq/1";
+  m["pattern"] = o.name + "_%0" + std::to_string(o.padding) + "d.obj";
+  m["fps"] = o.fps;
+  m["first_frame"] = o.startFrame;
+  m["last_frame"] = o.startFrame + static_cast<long long>(count) - 1;
+  m["frame_count"] = count;
+  m["vertex_count"] = mesh.vertexCount();
+  const std::string text = m.dump(2) + "\n";
+  writeFileAtomic((fs::path(dir) / (o.name + ".json")).string(), [&](std::ostream& out) { out << text; });
+  report(progress, "write OBJ sequence", 1.0);
+}
+
+}  // namespace ft
