@@ -1,6 +1,9 @@
 #include "test_support.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <random>
 
 namespace ft::test {
 
@@ -35,6 +38,64 @@ Mesh gridMesh(int nx, int ny, double w, double h, bool uv) {
       m.addPolygon(q, uv ? q : std::vector<int>{});
     }
   return m;
+}
+
+Mesh slitFace(int nx, int ny, Landmarks* lms) {
+  Mesh m;
+  m.name = "slitFace";
+  const int slitRow = static_cast<int>(std::lround(0.4 / 1.2 * ny));
+  auto pos = [&](int i, int j) {
+    const double x = double(i) / nx, y = 1.2 * j / ny;
+    return Vec3(x, y, 0.3 * std::sin(M_PI * x) + 0.1 * std::sin(2.5 * y));
+  };
+  std::vector<int> id((nx + 1) * (ny + 1)), lower((nx + 1) * (ny + 1), -1);
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      id[j * (nx + 1) + i] = static_cast<int>(m.positions.size());
+      m.positions.push_back(pos(i, j));
+    }
+  auto inSlit = [&](int i) { const double x = double(i) / nx; return x > 0.3 && x < 0.7; };
+  for (int i = 0; i <= nx; ++i)
+    if (inSlit(i)) {
+      lower[slitRow * (nx + 1) + i] = static_cast<int>(m.positions.size());
+      m.positions.push_back(pos(i, slitRow) - Vec3(0, 0.002, 0));
+    }
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      auto v = [&](int a, int b) {
+        const int k = b * (nx + 1) + a;
+        // Quads below the slit use the lower copies of the slit vertices.
+        return (b == slitRow && j < slitRow && lower[k] >= 0) ? lower[k] : id[k];
+      };
+      m.addPolygon({v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)});
+    }
+  if (lms) {
+    auto at = [&](double x, double y) { return id[std::lround(y / 1.2 * ny) * (nx + 1) + std::lround(x * nx)]; };
+    const int mid = nx / 2;
+    lms->vertex = {at(0.15, 1.0), at(0.4, 1.0), at(0.85, 1.0), at(0.6, 1.0),  // brows (right = low x)
+                   at(0.25, 0.85), at(0.25, 0.75), at(0.75, 0.85), at(0.75, 0.75),  // eyelids
+                   at(0.15, 0.55), at(0.85, 0.55), at(0.5, 0.7),                  // cheeks, nose
+                   id[slitRow * (nx + 1) + mid], lower[slitRow * (nx + 1) + mid],  // lips
+                   at(0.5, 0.1)};
+    lms->forehead = at(0.5, 1.15);
+    lms->chin = lms->vertex[13];
+  }
+  return m;
+}
+
+std::vector<int> permutation(size_t n, unsigned seed) {
+  std::vector<int> p(n);
+  for (size_t i = 0; i < n; ++i) p[i] = static_cast<int>(i);
+  std::mt19937 rng(seed);
+  std::shuffle(p.begin(), p.end(), rng);
+  return p;
+}
+
+Mesh permuted(const Mesh& m, const std::vector<int>& perm) {
+  Mesh out = m;
+  for (size_t i = 0; i < perm.size(); ++i) out.positions[perm[i]] = m.positions[i];
+  for (auto& v : out.polyVerts) v = perm[v];
+  return out;
 }
 
 }  // namespace ft::test

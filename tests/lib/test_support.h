@@ -19,4 +19,17 @@ std::string ictDir();
 /// spanning [0,w] x [0,h]; with UVs when `uv` is set.
 Mesh gridMesh(int nx, int ny, double w, double h, bool uv = false);
 
+/// A "face" for tests: a gently curved sheet (nx x ny quads over
+/// [0,1] x [0,1.2]) with a mouth slit along y = 0.4 for x in (0.3, 0.7): the
+/// slit's vertices are doubled, the lower copies 0.002 below the upper, so
+/// the lips are close in space but far apart along the surface. `lms` gets
+/// 14 spread landmarks with upper lip = slit top, lower lip = slit bottom.
+Mesh slitFace(int nx, int ny, Landmarks* lms = nullptr);
+
+/// A random permutation of 0..n-1 (fixed seed).
+std::vector<int> permutation(size_t n, unsigned seed);
+
+/// The mesh with vertex i moved to position perm[i] (faces remapped).
+Mesh permuted(const Mesh& m, const std::vector<int>& perm);
+
 }  // namespace ft::test

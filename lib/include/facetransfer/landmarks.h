@@ -16,6 +16,7 @@ extern const std::array<const char*, kLandmarkCount> kLandmarkNames;
 namespace lm {
 constexpr int UpperRightEyelid = 4, LowerRightEyelid = 5;
 constexpr int UpperLeftEyelid = 6, LowerLeftEyelid = 7;
+constexpr int RightCheek = 8, LeftCheek = 9, NoseTip = 10;
 constexpr int UpperLip = 11, LowerLip = 12, Chin = 13;
 }  // namespace lm
 
