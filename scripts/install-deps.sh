@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages FaceTransfer builds and tests with, only
+# those missing (run as root). Used by demo.sh and test.sh.
+set -euo pipefail
+pkgs=(cmake g++ ninja-build pkg-config libvtk9-dev libvtk9-qt-dev qtbase5-dev libqt5svg5-dev
+      libopenmesh-dev libcgal-dev libnanoflann-dev libgtest-dev libtinygltf-dev nlohmann-json3-dev
+      libeigen3-dev libcli11-dev xvfb xauth libgl1-mesa-dri imagemagick)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "[install-deps] installing: ${missing[*]}"
+  [ "$(id -u)" = 0 ] || { echo "install-deps: run as root (or with sudo) to install packages" >&2; exit 1; }
+  apt-get update -q
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
