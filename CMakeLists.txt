@@ -41,6 +41,7 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(lib)
+add_subdirectory(tools)
 add_subdirectory(app)
 add_subdirectory(bench)
 if(FACETRANSFER_BUILD_TESTS)

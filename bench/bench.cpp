@@ -119,22 +119,26 @@ int main(int argc, char** argv) {
     const double tDj = medianSeconds(runs, [&] {
       dj = dijkstraRegions(target.positions, vertexAdjacency(n, tt.tris), src);
     });
-    size_t same = 0;
-    for (size_t v = 0; v < n; ++v) same += exact.label[v] == dj.label[v];
+    Regions fm;
+    const double tFm = medianSeconds(runs, [&] { fm = fastMarchingRegions(target.positions, tt.tris, src); });
+    size_t same = 0, sameFm = 0;
+    for (size_t v = 0; v < n; ++v) same += exact.label[v] == dj.label[v], sameFm += exact.label[v] == fm.label[v];
     char buf[128];
     row("regions exact (CGAL)", n, tExact, "reference");
     std::snprintf(buf, sizeof buf, "agreement with exact %.2f%%", 100.0 * same / n);
     row("regions dijkstra", n, tDj, buf);
+    std::snprintf(buf, sizeof buf, "agreement with exact %.2f%%", 100.0 * sameFm / n);
+    row("regions fast marching", n, tFm, buf);
 
-    for (GeodesicAlgorithm g : {GeodesicAlgorithm::Exact, GeodesicAlgorithm::Dijkstra}) {
+    for (GeodesicAlgorithm g : {GeodesicAlgorithm::FastMarching, GeodesicAlgorithm::Exact}) {
       Settings s;
       s.geodesic = g;
       std::unique_ptr<TransferSetup> setup;
       const double tSetup = medianSeconds(g == GeodesicAlgorithm::Exact ? exactRuns : runs, [&] {
         setup = std::make_unique<TransferSetup>(base.neutral, bl, target, tl, s);
       });
-      row(g == GeodesicAlgorithm::Exact ? "setup (exact regions+match)" : "setup (dijkstra+match)", n, tSetup);
-      if (g == GeodesicAlgorithm::Dijkstra) continue;
+      row(g == GeodesicAlgorithm::Exact ? "setup (exact regions+match)" : "setup (fmm regions+match)", n, tSetup);
+      if (g == GeodesicAlgorithm::Exact) continue;
       std::vector<Points> poses;
       const double tPoses = medianSeconds(runs, [&] { poses = transferPoses(*setup, base); });
       row("transfer all 53 poses", n, tPoses);

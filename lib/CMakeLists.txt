@@ -13,6 +13,7 @@ add_library(facetransfer_core STATIC
   src/obj_io.cpp
   src/progress.cpp
   src/regions.cpp
+  src/regions_fmm.cpp
   src/sequence.cpp
   src/smoothing.cpp
   src/timeline.cpp

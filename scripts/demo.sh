@@ -8,8 +8,8 @@ bash scripts/install-deps.sh
 bash scripts/build.sh
 demo=data/demo
 out=build/demo-output
-if [ -n "${DISPLAY:-}" ] && [ -x build/bin/FaceTransfer ] && [ -f "$demo/demo.ftproj" ]; then
-  exec build/bin/FaceTransfer "$demo/demo.ftproj"
+if [ -n "${DISPLAY:-}" ] && [ -x build/bin/FaceTransfer ] && [ -f data/demo.ftproj ]; then
+  exec build/bin/FaceTransfer data/demo.ftproj
 fi
 echo "== No display: running the command-line demo (outputs in $out) =="
 ft=build/bin/facetransfer
@@ -18,7 +18,7 @@ T=(--target "$demo/target/neutral.obj" --target-landmarks "$demo/target/landmark
 mkdir -p "$out"
 "$ft" info "$demo/target/neutral.obj"
 "$ft" transfer "${B[@]}" "${T[@]}" --out-dir "$out/poses" --glb "$out/poses.glb"
-"$ft" sequence "${B[@]}" "${T[@]}" --timeline "$demo/timeline.json" --obj-seq "$out/sequence" --glb "$out/animation.glb"
+"$ft" sequence "${B[@]}" "${T[@]}" --timeline data/demo-timeline.json --obj-seq "$out/sequence" --glb "$out/animation.glb"
 "$ft" info "$out/animation.glb"
 echo "== Accuracy against the demo's ground truth =="
 "$ft" eval --case "$demo/target" --pred "$out/poses"

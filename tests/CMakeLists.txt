@@ -10,9 +10,13 @@ target_compile_options(ft_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(ft_tests PRIVATE
   FT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   FT_BINARY_DIR="${CMAKE_BINARY_DIR}")
-gtest_discover_tests(ft_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(ft_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)
 
 # The command-line contract, run against the built tool and the demo data.
 add_test(NAME cli_contract
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:facetransfer> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_contract PROPERTIES TIMEOUT 300)
+
+# data/demo is what tools/make_demo writes, byte for byte.
+add_test(NAME demo_data_reproducible
+  COMMAND ${CMAKE_SOURCE_DIR}/tools/make_demo/check_reproducible.sh $<TARGET_FILE:make_demo> ${CMAKE_SOURCE_DIR})

@@ -58,7 +58,7 @@ struct InputGuard {
 
 struct PairArgs {
   std::string base, baseShapes, baseLandmarks, target, targetLandmarks;
-  std::string method = "vertex", match = "surface", geodesic = "exact";
+  std::string method = "vertex", match = "surface", geodesic = "fmm";
   int smoothDepth = 0;
   bool noEyelid = false;
   ClusterParams cluster;
@@ -74,8 +74,8 @@ struct PairArgs {
         ->check(CLI::IsMember({"vertex", "cluster"}))->capture_default_str();
     c->add_option("--match", match, "vertex: closest base vertex; surface: closest point on the base surface")
         ->check(CLI::IsMember({"vertex", "surface"}))->capture_default_str();
-    c->add_option("--geodesic", geodesic, "Region distances: exact (CGAL) or dijkstra (edges, faster)")
-        ->check(CLI::IsMember({"exact", "dijkstra"}))->capture_default_str();
+    c->add_option("--geodesic", geodesic, "Region distances: exact (CGAL), fmm (fast marching, near-exact) or dijkstra (edges)")
+        ->check(CLI::IsMember({"exact", "fmm", "dijkstra"}))->capture_default_str();
     c->add_option("--smooth-depth", smoothDepth, "k-ring displacement smoothing depth (0 = off)")
         ->check(CLI::Range(0, 10))->capture_default_str();
     c->add_flag("--no-eyelid-correction", noEyelid, "Do not rescale the eyelid regions to the target's lid gap");
@@ -440,7 +440,7 @@ int main(int argc, char** argv) {
   regions->add_option("--landmarks", rLm, "Landmark file")->required();
   regions->add_option("--out", rOut, "Output JSON: per-vertex label and distance")->required();
   regions->add_option("--ply", rPly, "Also write a vertex-coloured PLY");
-  regions->add_option("--geodesic", rAlgo, "exact or dijkstra")->check(CLI::IsMember({"exact", "dijkstra"}))->capture_default_str();
+  regions->add_option("--geodesic", rAlgo, "exact, fmm or dijkstra")->check(CLI::IsMember({"exact", "fmm", "dijkstra"}))->capture_default_str();
 
   PairArgs tArgs;
   std::string poses = "all", outDir, tGlb;

@@ -105,7 +105,13 @@ EvalResult evaluate(const EvalCase& c, const std::map<std::string, Points>& pred
 
 EvalResult evaluateDir(const EvalCase& c, const std::string& predDir) {
   std::map<std::string, Points> preds;
-  for (const auto& name : c.expressions) preds[name] = readObjPositions(predDir + "/" + name + ".obj");
+  for (const auto& name : c.expressions) {
+    const std::string file = predDir + "/" + name + ".obj";
+    preds[name] = readObjPositions(file);
+    if (preds[name].size() != c.neutral.size())
+      throw InputError(file, "has " + std::to_string(preds[name].size()) + " vertices, the target neutral has " +
+                                 std::to_string(c.neutral.size()));
+  }
   return evaluate(c, preds);
 }
 

@@ -53,6 +53,9 @@ Regions geodesicRegions(const Points& positions, const std::vector<std::array<in
     case GeodesicAlgorithm::Dijkstra:
       r = dijkstraRegions(positions, vertexAdjacency(positions.size(), tris), sources);
       break;
+    case GeodesicAlgorithm::FastMarching:
+      r = fastMarchingRegions(positions, tris, sources);
+      break;
   }
   report(progress, "geodesic regions", 1.0);
   return r;
@@ -62,6 +65,7 @@ const char* toString(GeodesicAlgorithm a) {
   switch (a) {
     case GeodesicAlgorithm::Exact: return "exact";
     case GeodesicAlgorithm::Dijkstra: return "dijkstra";
+    case GeodesicAlgorithm::FastMarching: return "fmm";
   }
   return "?";
 }
@@ -69,7 +73,8 @@ const char* toString(GeodesicAlgorithm a) {
 GeodesicAlgorithm geodesicAlgorithmFromString(const std::string& s) {
   if (s == "exact") return GeodesicAlgorithm::Exact;
   if (s == "dijkstra") return GeodesicAlgorithm::Dijkstra;
-  throw InputError("", "unknown geodesic algorithm '" + s + "' (use exact or dijkstra)");
+  if (s == "fmm") return GeodesicAlgorithm::FastMarching;
+  throw InputError("", "unknown geodesic algorithm '" + s + "' (use exact, fmm or dijkstra)");
 }
 
 }  // namespace ft

@@ -46,7 +46,9 @@ TEST_P(RegionsBothAlgorithms, UpperLipRegionNeverTakesLowerLipVertices) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Algorithms, RegionsBothAlgorithms,
-                         ::testing::Values(GeodesicAlgorithm::Exact, GeodesicAlgorithm::Dijkstra));
+                         ::testing::Values(GeodesicAlgorithm::Exact, GeodesicAlgorithm::FastMarching,
+                                           GeodesicAlgorithm::Dijkstra),
+                         [](const auto& info) { return std::string(toString(info.param)); });
 
 TEST(Regions, ExactDistanceOnAFlatGridIsStraightLine) {
   // On a plane the polyhedral geodesic is the Euclidean distance; edge

@@ -47,7 +47,8 @@ TEST_P(BothMatchModes, BaseEqualsTargetMatchesEveryVertexToItself) {
   for (size_t v = 0; v < m.vertexCount(); ++v) EXPECT_LT((out[v] - d[v]).norm(), 1e-12) << v;
 }
 
-INSTANTIATE_TEST_SUITE_P(Modes, BothMatchModes, ::testing::Values(MatchMode::Vertex, MatchMode::Surface));
+INSTANTIATE_TEST_SUITE_P(Modes, BothMatchModes, ::testing::Values(MatchMode::Vertex, MatchMode::Surface),
+                         [](const auto& info) { return std::string(toString(info.param)); });
 
 TEST(Transfer, PermutedTargetGivesThePermutedResult) {
   Landmarks bl;

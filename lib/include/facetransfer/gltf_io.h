@@ -10,7 +10,12 @@
 namespace ft {
 
 /// The first mesh of the default scene (all its primitives, node transform
-/// baked) as a Mesh. Vertices of the primitives are concatenated in order.
+/// baked) as a Mesh. Vertices of the primitives are concatenated in order;
+/// primitives that use the very same vertex accessors share their vertices.
+/// UVs and normals are indexed by vertex; UVs are flipped to the OBJ
+/// convention (v = 1 - v_glTF). A mirroring transform reverses the triangle
+/// corner order. Every range, index and number is checked:
+/// \throw InputError naming the file and the element ("accessor 3: ...").
 Mesh readGltfMesh(const std::string& path);
 
 /// Mesh + morph targets (names from mesh.extras.targetNames, else
@@ -29,6 +34,10 @@ struct WeightsAnimation {
 /// `targets` (displacements, same vertex count), named in
 /// mesh.extras.targetNames, and the animation if given. .glb or .gltf by
 /// extension (a .gltf embeds its buffer as a data URI). Atomic write.
+/// One glTF vertex per mesh vertex: glTF has one UV per vertex, so each
+/// vertex takes the UV of its first corner and UV seams become per-vertex
+/// (vertices are never split). Polygons are fanned into triangles
+/// (degenerate ones dropped); normals are recomputed.
 void writeGltf(const std::string& path, const Mesh& mesh, const Points& neutral,
                const std::vector<std::string>& targetNames,
                const std::vector<Points>& targets, const WeightsAnimation* animation = nullptr);

@@ -12,6 +12,7 @@ namespace ft {
 enum class GeodesicAlgorithm {
   Exact,     ///< CGAL Surface_mesh_shortest_path (exact polyhedral geodesics)
   Dijkstra,  ///< shortest paths along mesh edges (fast; errs near region borders)
+  FastMarching,  ///< fast marching with unfolded triangle updates (fast, near-exact)
 };
 
 struct Regions {
@@ -32,6 +33,10 @@ Regions exactGeodesicRegions(const Points& positions, const std::vector<std::arr
 /// Multi-source Dijkstra on mesh edges, optionally stopping at `radius`.
 Regions dijkstraRegions(const Points& positions, const Adjacency& adj,
                         const std::vector<int>& sources, double radius = -1);
+
+/// Multi-source fast marching (regions_fmm.cpp).
+Regions fastMarchingRegions(const Points& positions, const std::vector<std::array<int, 3>>& tris,
+                            const std::vector<int>& sources);
 
 const char* toString(GeodesicAlgorithm a);
 GeodesicAlgorithm geodesicAlgorithmFromString(const std::string& s);

@@ -31,7 +31,9 @@ struct Settings {
   Method method = Method::Vertex;
   ClusterParams cluster;
   MatchMode match = MatchMode::Surface;
-  GeodesicAlgorithm geodesic = GeodesicAlgorithm::Exact;
+  // Fast marching agrees with CGAL's exact regions on >99.5% of vertices and gives
+  // the same E_rel on the ICT cases at ~1/1000 of the time (bench/).
+  GeodesicAlgorithm geodesic = GeodesicAlgorithm::FastMarching;
   bool eyelidCorrection = true;
   int smoothDepth = 0;  ///< k-ring displacement smoothing, 0 = off (METHOD.md §4.4)
 };

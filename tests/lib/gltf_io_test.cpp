@@ -1,0 +1,585 @@
+// glTF import/export: round trips through writeGltf/readGltfBase, and small
+// files made here byte by byte for transforms, quantized/strided/sparse data,
+// several primitives, animations and the ways a file can be broken.
+#include "facetransfer/error.h"
+#include "facetransfer/gltf_io.h"
+#include "facetransfer/io.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <set>
+
+namespace ft {
+namespace {
+
+using nlohmann::json;
+
+// --- building files by hand ------------------------------------------------
+
+/// The bytes of one buffer, each block 4-byte aligned.
+struct Bin {
+  std::vector<uint8_t> bytes;
+  template <typename T>
+  size_t add(const std::vector<T>& v) {
+    bytes.resize((bytes.size() + 3) / 4 * 4, 0);
+    const size_t at = bytes.size();
+    const auto* p = reinterpret_cast<const uint8_t*>(v.data());
+    bytes.insert(bytes.end(), p, p + v.size() * sizeof(T));
+    return at;
+  }
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void spit(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+/// Writes `dir/name.gltf` with its buffer in `dir/name.bin`; returns the .gltf path.
+std::string writeFiles(const std::string& dir, const std::string& name, json doc, const Bin& bin) {
+  doc["asset"] = {{"version", "2.0"}};
+  doc["buffers"] = json::array({{{"uri", name + ".bin"}, {"byteLength", bin.bytes.size()}}});
+  spit(dir + "/" + name + ".bin", std::string(bin.bytes.begin(), bin.bytes.end()));
+  const std::string path = dir + "/" + name + ".gltf";
+  spit(path, doc.dump(1));
+  return path;
+}
+
+/// The same as a GLB with the buffer in its BIN chunk.
+std::string writeGlb(const std::string& dir, const std::string& name, json doc, const Bin& bin) {
+  doc["asset"] = {{"version", "2.0"}};
+  doc["buffers"] = json::array({{{"byteLength", bin.bytes.size()}}});
+  std::string js = doc.dump();
+  while (js.size() % 4) js += ' ';
+  std::string payload(bin.bytes.begin(), bin.bytes.end());
+  while (payload.size() % 4) payload += '\0';
+  auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const uint32_t total = static_cast<uint32_t>(12 + 8 + js.size() + 8 + payload.size());
+  const std::string glb = "glTF" + u32(2) + u32(total) + u32(static_cast<uint32_t>(js.size())) + "JSON" + js +
+                          u32(static_cast<uint32_t>(payload.size())) + std::string("BIN\0", 4) + payload;
+  const std::string path = dir + "/" + name + ".glb";
+  spit(path, glb);
+  return path;
+}
+
+json view(size_t offset, size_t length, int target = 0) {
+  json v = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", length}};
+  if (target) v["target"] = target;
+  return v;
+}
+
+json accessor(int bufferView, int componentType, size_t count, const std::string& type) {
+  return {{"bufferView", bufferView}, {"componentType", componentType}, {"count", count}, {"type", type}};
+}
+
+constexpr int kFloat = 5126, kUShort = 5123, kUByte = 5121, kShort = 5122;
+
+/// One triangle (0,0,0) (1,0,0) (0,1,0) with normals +x, indices 0 1 2 and
+/// one morph target moving vertex 0 by (1,0,0).
+json triangleDoc(Bin& bin) {
+  const size_t p = bin.add(std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0});
+  const size_t nrm = bin.add(std::vector<float>{1, 0, 0, 1, 0, 0, 1, 0, 0});
+  const size_t d = bin.add(std::vector<float>{1, 0, 0, 0, 0, 0, 0, 0, 0});
+  const size_t i = bin.add(std::vector<uint16_t>{0, 1, 2});
+  json doc;
+  doc["bufferViews"] = {view(p, 36, 34962), view(nrm, 36, 34962), view(d, 36, 34962), view(i, 6, 34963)};
+  doc["accessors"] = {accessor(0, kFloat, 3, "VEC3"), accessor(1, kFloat, 3, "VEC3"),
+                      accessor(2, kFloat, 3, "VEC3"), accessor(3, kUShort, 3, "SCALAR")};
+  doc["accessors"][0]["min"] = {0, 0, 0};
+  doc["accessors"][0]["max"] = {1, 1, 0};
+  doc["meshes"] = {{{"primitives",
+                     {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}},
+                       {"indices", 3},
+                       {"targets", {{{"POSITION", 2}}}}}}}}};
+  doc["nodes"] = {{{"mesh", 0}}};
+  doc["scenes"] = {{{"nodes", {0}}}};
+  doc["scene"] = 0;
+  return doc;
+}
+
+/// Runs `f`, expecting an InputError whose message names `path` and contains `part`.
+template <typename F>
+void expectInputError(F f, const std::string& path, const std::string& part) {
+  try {
+    f();
+    ADD_FAILURE() << "no InputError for " << path;
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.file(), path);
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(part), std::string::npos) << "expected '" << part << "' in: " << what;
+  }
+}
+
+// --- round trips -------------------------------------------------------------
+
+struct Shapes {
+  Mesh mesh;
+  std::vector<std::string> names{"smile", "blink"};
+  std::vector<Points> targets;
+  WeightsAnimation anim;
+};
+
+Shapes gridShapes() {
+  Shapes s;
+  s.mesh = test::gridMesh(4, 3, 1.0, 0.7, true);
+  for (size_t i = 0; i < s.mesh.positions.size(); ++i) s.mesh.positions[i].z() = 0.1 * std::sin(0.7 * i);
+  const size_t n = s.mesh.vertexCount();
+  s.targets.assign(2, Points(n, Vec3::Zero()));
+  for (size_t i = 0; i < n; ++i) {
+    s.targets[0][i] = Vec3(0, 0, 0.01 * i);
+    if (i % 3 == 0) s.targets[1][i] = Vec3(-0.3, 0.05 * i, 0);
+  }
+  s.anim.name = "talk";
+  s.anim.times = {0.0, 0.5, 1.25};
+  s.anim.weights = {{0, 0}, {1, 0.25}, {0.5, 1}};
+  return s;
+}
+
+void expectSameBase(const Shapes& s, const BaseModel& b) {
+  const Mesh& m = b.neutral;
+  ASSERT_EQ(m.vertexCount(), s.mesh.vertexCount());
+  for (size_t i = 0; i < m.vertexCount(); ++i)
+    EXPECT_LT((m.positions[i] - s.mesh.positions[i]).norm(), 1e-6) << "vertex " << i;
+  EXPECT_EQ(m.polygonCount(), 24u);  // 12 quads fanned into triangles
+  ASSERT_EQ(b.poses.size(), 2u);
+  EXPECT_EQ(b.poses[0].name, "smile");
+  EXPECT_EQ(b.poses[1].name, "blink");
+  for (size_t k = 0; k < 2; ++k) {
+    ASSERT_EQ(b.poses[k].displacement.size(), m.vertexCount());
+    for (size_t i = 0; i < m.vertexCount(); ++i)
+      EXPECT_LT((b.poses[k].displacement[i] - s.targets[k][i]).norm(), 1e-6) << "target " << k << " vertex " << i;
+  }
+  // UVs: one per vertex, indexed by vertex, the grid's own values.
+  ASSERT_TRUE(m.hasUV());
+  ASSERT_EQ(m.uvs.size(), m.vertexCount());
+  for (size_t c = 0; c < m.polyVerts.size(); ++c) {
+    ASSERT_EQ(m.polyUV[c], m.polyVerts[c]);
+    const Vec2 want = s.mesh.uvs[static_cast<size_t>(m.polyVerts[c])];
+    EXPECT_LT((m.uvs[static_cast<size_t>(m.polyUV[c])] - want).norm(), 1e-6);
+  }
+  // Normals of the flat-ish grid point up.
+  ASSERT_TRUE(m.hasNormals());
+  for (const auto& nrm : m.normals) {
+    EXPECT_NEAR(nrm.norm(), 1.0, 1e-6);
+    EXPECT_GT(nrm.z(), 0.5);
+  }
+}
+
+TEST(GltfIo, GlbRoundTripKeepsPositionsTargetsAnimationAndUVs) {
+  const Shapes s = gridShapes();
+  const std::string path = test::tempDir("gltf_roundtrip") + "/grid.glb";
+  writeGltf(path, s.mesh, s.mesh.positions, s.names, s.targets, &s.anim);
+  EXPECT_EQ(slurp(path).substr(0, 4), "glTF");
+
+  const BaseModel b = readGltfBase(path);
+  expectSameBase(s, b);
+  ASSERT_EQ(b.sequences.size(), 1u);
+  const Sequence& q = b.sequences[0];
+  EXPECT_EQ(q.name, "talk");
+  EXPECT_EQ(q.interpolation, Sequence::Interpolation::Linear);
+  ASSERT_EQ(q.times.size(), 3u);
+  EXPECT_NEAR(q.times[1], 0.5, 1e-7);
+  EXPECT_NEAR(q.times[2], 1.25, 1e-7);
+  ASSERT_EQ(q.weights.size(), 3u);
+  for (size_t k = 0; k < 3; ++k) {
+    ASSERT_EQ(q.weights[k].size(), 2u);
+    for (size_t j = 0; j < 2; ++j) EXPECT_NEAR(q.weights[k][j], s.anim.weights[k][j], 1e-7);
+  }
+  // readMesh goes through the same reader.
+  EXPECT_EQ(readMesh(path).vertexCount(), s.mesh.vertexCount());
+}
+
+TEST(GltfIo, GltfRoundTripEmbedsBufferAndKeepsStep) {
+  Shapes s = gridShapes();
+  s.anim.step = true;
+  const std::string path = test::tempDir("gltf_roundtrip_text") + "/grid.gltf";
+  writeGltf(path, s.mesh, s.mesh.positions, s.names, s.targets, &s.anim);
+  const json doc = json::parse(slurp(path));
+  EXPECT_EQ(doc["asset"]["generator"], "FaceTransfer");
+  EXPECT_EQ(doc["buffers"][0]["uri"].get<std::string>().rfind("data:application/octet-stream;base64,", 0), 0u);
+  EXPECT_EQ(doc["meshes"][0]["extras"]["targetNames"], json({"smile", "blink"}));
+  EXPECT_EQ(doc["meshes"][0]["weights"], json({0.0, 0.0}));
+  // Every accessor has a bufferView of its own; morph targets carry min/max.
+  std::set<int> views;
+  for (const auto& a : doc["accessors"]) EXPECT_TRUE(views.insert(a["bufferView"].get<int>()).second);
+  for (const auto& t : doc["meshes"][0]["primitives"][0]["targets"])
+    EXPECT_TRUE(doc["accessors"][t["POSITION"].get<int>()].contains("min"));
+  const auto& sampler = doc["animations"][0]["samplers"][0];
+  EXPECT_EQ(sampler["interpolation"], "STEP");
+  EXPECT_FALSE(doc["bufferViews"][doc["accessors"][sampler["input"].get<int>()]["bufferView"].get<int>()].contains(
+      "target"));
+
+  const BaseModel b = readGltfBase(path);
+  expectSameBase(s, b);
+  ASSERT_EQ(b.sequences.size(), 1u);
+  EXPECT_EQ(b.sequences[0].interpolation, Sequence::Interpolation::Step);
+}
+
+TEST(GltfIo, WriteKeepsVertexCountAtUVSeamsAndRejectsMismatches) {
+  // Two triangles sharing vertices 1 and 2, with different UVs there (a seam).
+  Mesh m;
+  m.name = "seam.obj";
+  m.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0)};
+  m.uvs = {Vec2(0, 0), Vec2(0.5, 0), Vec2(0, 0.5), Vec2(0.9, 0.9), Vec2(0.7, 0.1), Vec2(0.1, 0.7)};
+  m.addPolygon({0, 1, 2}, {0, 1, 2});
+  m.addPolygon({1, 3, 2}, {4, 3, 5});
+  const std::string dir = test::tempDir("gltf_seam");
+  const std::string path = dir + "/seam.glb";
+  writeGltf(path, m, m.positions, {"up"}, {Points(4, Vec3(0, 0, 1))});
+  const BaseModel b = readGltfBase(path);
+  ASSERT_EQ(b.neutral.vertexCount(), 4u);
+  // Vertex 1 keeps the UV of its first corner, (0.5, 0).
+  EXPECT_LT((b.neutral.uvs[1] - Vec2(0.5, 0)).norm(), 1e-6);
+  EXPECT_LT((b.neutral.uvs[3] - Vec2(0.9, 0.9)).norm(), 1e-6);
+  EXPECT_TRUE(b.sequences.empty());
+
+  EXPECT_THROW(writeGltf(path, m, Points(3), {}, {}), InputError);
+  EXPECT_THROW(writeGltf(path, m, m.positions, {"a"}, {}), InputError);
+  EXPECT_THROW(writeGltf(path, m, m.positions, {"a"}, {Points(2)}), InputError);
+  EXPECT_THROW(writeGltf(dir + "/seam.obj", m, m.positions, {}, {}), InputError);
+  WeightsAnimation bad;
+  bad.times = {0.0, 0.0};
+  bad.weights = {{0.0}, {1.0}};
+  EXPECT_THROW(writeGltf(path, m, m.positions, {"up"}, {Points(4, Vec3(0, 0, 1))}, &bad), InputError);
+  // The failed writes left the good file alone.
+  EXPECT_EQ(readGltfBase(path).poses.size(), 1u);
+}
+
+TEST(GltfIo, LargeMeshGetsUint32IndicesAndKeepsIsolatedVertices) {
+  Mesh m = test::gridMesh(300, 220, 3.0, 2.2);  // 66521 vertices: past 16-bit indices
+  const size_t grid = m.vertexCount();
+  m.positions.emplace_back(9, 9, 9);  // isolated: no polygon uses it
+  m.addPolygon({0, 1, 1});             // degenerate: dropped from the triangles
+  const std::string path = test::tempDir("gltf_large") + "/large.gltf";
+  writeGltf(path, m, m.positions, {}, {});
+  const json doc = json::parse(slurp(path));
+  const int ia = doc["meshes"][0]["primitives"][0]["indices"].get<int>();
+  EXPECT_EQ(doc["accessors"][ia]["componentType"], 5125);
+  EXPECT_EQ(doc["accessors"][ia]["count"], 300 * 220 * 6);
+  EXPECT_FALSE(doc["meshes"][0].contains("weights"));
+  const Mesh back = readGltfMesh(path);
+  ASSERT_EQ(back.vertexCount(), grid + 1);
+  EXPECT_LT((back.positions[grid] - Vec3(9, 9, 9)).norm(), 1e-6);
+  EXPECT_EQ(back.polygonCount(), 300u * 220u * 2u);
+  EXPECT_THROW(readGltfBase(path), InputError);  // no morph targets
+}
+
+// --- reading hand-made files -------------------------------------------------------
+
+TEST(GltfRead, BakesParentScaleAndNodeTranslationRotation) {
+  Bin bin;
+  json doc = triangleDoc(bin);
+  const double h = std::sqrt(0.5);
+  doc["nodes"] = {{{"children", {1}}, {"scale", {2, 2, 2}}},
+                  {{"mesh", 0}, {"translation", {1, 2, 3}}, {"rotation", {0, 0, h, h}}}};  // 90 deg about z
+  const std::string path = writeFiles(test::tempDir("gltf_trs"), "trs", doc, bin);
+  const BaseModel b = readGltfBase(path);
+  const Mesh& m = b.neutral;
+  ASSERT_EQ(m.vertexCount(), 3u);
+  // world = S(2) * (T + R p): (0,0,0)->(2,4,6); (1,0,0)->(2,6,6); (0,1,0)->(0,4,6)
+  EXPECT_LT((m.positions[0] - Vec3(2, 4, 6)).norm(), 1e-6);
+  EXPECT_LT((m.positions[1] - Vec3(2, 6, 6)).norm(), 1e-6);
+  EXPECT_LT((m.positions[2] - Vec3(0, 4, 6)).norm(), 1e-6);
+  // Normals rotate (and stay unit); the delta gets the linear part only.
+  ASSERT_EQ(m.normals.size(), 3u);
+  EXPECT_LT((m.normals[0] - Vec3(0, 1, 0)).norm(), 1e-6);
+  ASSERT_EQ(b.poses.size(), 1u);
+  EXPECT_LT((b.poses[0].displacement[0] - Vec3(0, 2, 0)).norm(), 1e-6);
+  EXPECT_EQ(b.poses[0].name, "target_0");
+  EXPECT_EQ(m.polyVerts, (std::vector<int>{0, 1, 2}));
+}
+
+TEST(GltfRead, MirroringMatrixReversesWinding) {
+  Bin bin;
+  json doc = triangleDoc(bin);
+  doc["nodes"][0]["matrix"] = {-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 5, 0, 0, 1};  // x -> 5 - x
+  const std::string path = writeFiles(test::tempDir("gltf_mirror"), "mirror", doc, bin);
+  const Mesh m = readGltfMesh(path);
+  EXPECT_LT((m.positions[1] - Vec3(4, 0, 0)).norm(), 1e-12);
+  EXPECT_EQ(m.polyVerts, (std::vector<int>{0, 2, 1}));
+  EXPECT_LT((m.normals[0] - Vec3(-1, 0, 0)).norm(), 1e-12);
+}
+
+TEST(GltfRead, UnnamedTargetsGetDefaultNamesAndNoAnimation) {
+  Bin bin;
+  json doc = triangleDoc(bin);
+  const size_t d = bin.add(std::vector<float>{0, 0, 0, 0, 0, 2, 0, 0, 0});
+  doc["bufferViews"].push_back(view(d, 36, 34962));
+  doc["accessors"].push_back(accessor(4, kFloat, 3, "VEC3"));
+  doc["meshes"][0]["primitives"][0]["targets"].push_back({{"POSITION", 4}});
+  doc["meshes"][0]["extras"] = {{"targetNames", {"", 7}}};  // neither is a usable name
+  const std::string path = writeFiles(test::tempDir("gltf_unnamed"), "unnamed", doc, bin);
+  const BaseModel b = readGltfBase(path);
+  ASSERT_EQ(b.poses.size(), 2u);
+  EXPECT_EQ(b.poses[0].name, "target_0");
+  EXPECT_EQ(b.poses[1].name, "target_1");
+  EXPECT_LT((b.poses[1].displacement[1] - Vec3(0, 0, 2)).norm(), 1e-12);
+  EXPECT_TRUE(b.sequences.empty());
+}
+
+TEST(GltfRead, WithoutSceneTakesTheFirstMeshPlacedByItsNode) {
+  Bin bin;
+  json doc = triangleDoc(bin);
+  doc.erase("scene");
+  doc.erase("scenes");
+  doc["nodes"] = {{{"name", "empty"}}, {{"mesh", 0}, {"translation", {0, 0, -2}}}};
+  const std::string path = writeFiles(test::tempDir("gltf_noscene"), "noscene", doc, bin);
+  const Mesh m = readGltfMesh(path);
+  ASSERT_EQ(m.vertexCount(), 3u);
+  EXPECT_LT((m.positions[1] - Vec3(1, 0, -2)).norm(), 1e-12);
+}
+
+TEST(GltfRead, ConcatenatesPrimitivesAndSharesIdenticalOnes) {
+  Bin bin;
+  json doc = triangleDoc(bin);
+  // Primitive 1: its own three vertices, no indices, with UVs; primitive 2
+  // reuses primitive 0's accessors (a second material on the same vertices).
+  const size_t p = bin.add(std::vector<float>{0, 0, 1, 1, 0, 1, 0, 1, 1});
+  const size_t uv = bin.add(std::vector<float>{0.25f, 0.1f, 0.5f, 0.5f, 1, 1});
+  const size_t d = bin.add(std::vector<float>{0, 0, 0, 0, 0, 0, 0, 0, 3});
+  const size_t i2 = bin.add(std::vector<uint8_t>{2, 1, 0});
+  for (auto off : {p, uv, d}) doc["bufferViews"].push_back(view(off, off == uv ? 24 : 36, 34962));
+  doc["bufferViews"].push_back(view(i2, 3, 34963));
+  doc["accessors"].push_back(accessor(4, kFloat, 3, "VEC3"));
+  doc["accessors"].push_back(accessor(5, kFloat, 3, "VEC2"));
+  doc["accessors"].push_back(accessor(6, kFloat, 3, "VEC3"));
+  doc["accessors"].push_back(accessor(7, kUByte, 3, "SCALAR"));
+  auto& prims = doc["meshes"][0]["primitives"];
+  prims.push_back({{"attributes", {{"POSITION", 4}, {"TEXCOORD_0", 5}}}, {"targets", {{{"POSITION", 6}}}}});
+  json third = prims[0];
+  third["indices"] = 7;
+  prims.push_back(third);
+  const std::string path = writeFiles(test::tempDir("gltf_prims"), "prims", doc, bin);
+
+  const BaseModel b = readGltfBase(path);
+  const Mesh& m = b.neutral;
+  ASSERT_EQ(m.vertexCount(), 6u);
+  EXPECT_LT((m.positions[4] - Vec3(1, 0, 1)).norm(), 1e-12);
+  EXPECT_EQ(m.polyVerts, (std::vector<int>{0, 1, 2, 3, 4, 5, 2, 1, 0}));
+  ASSERT_TRUE(m.hasUV());
+  EXPECT_EQ(m.polyUV, (std::vector<int>{-1, -1, -1, 3, 4, 5, -1, -1, -1}));
+  // glTF's v runs down the image, the mesh's up.
+  EXPECT_LT((m.uvs[3] - Vec2(0.25, 0.9)).norm(), 1e-6);
+  EXPECT_EQ(m.polyNormal, (std::vector<int>{0, 1, 2, -1, -1, -1, 2, 1, 0}));
+  ASSERT_EQ(b.poses.size(), 1u);
+  EXPECT_LT((b.poses[0].displacement[0] - Vec3(1, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((b.poses[0].displacement[5] - Vec3(0, 0, 3)).norm(), 1e-12);
+}
+
+TEST(GltfRead, QuantizedStridedAndSparseAccessors) {
+  Bin bin;
+  // Positions as normalized SHORTs interleaved with 2 bytes of padding
+  // (byteStride 8), dequantized by the node scale of 4; UBYTE indices.
+  const size_t p = bin.add(std::vector<int16_t>{0, 0, 0, -1, 32767, 0, 0, -1, 0, -32767, 16384, -1});
+  const size_t i = bin.add(std::vector<uint8_t>{0, 1, 2, 0});
+  // A morph target with no bufferView: zeros plus one sparse entry (vertex 2).
+  const size_t si = bin.add(std::vector<uint16_t>{2, 0});
+  const size_t sv = bin.add(std::vector<int8_t>{127, 0, -127, 0});
+  json doc;
+  doc["bufferViews"] = {view(p, 24, 34962), view(i, 3, 34963), view(si, 2), view(sv, 3)};
+  doc["bufferViews"][0]["byteStride"] = 8;
+  json pos = accessor(0, kShort, 3, "VEC3");
+  pos["normalized"] = true;
+  json target = {{"componentType", 5120}, {"normalized", true}, {"count", 3}, {"type", "VEC3"}};
+  target["sparse"] = {{"count", 1},
+                      {"indices", {{"bufferView", 2}, {"componentType", kUShort}}},
+                      {"values", {{"bufferView", 3}}}};
+  doc["accessors"] = {pos, accessor(1, kUByte, 3, "SCALAR"), target};
+  doc["meshes"] = {{{"primitives",
+                     {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}, {"targets", {{{"POSITION", 2}}}}}}}}};
+  doc["nodes"] = {{{"mesh", 0}, {"scale", {4, 4, 4}}}};
+  doc["scenes"] = {{{"nodes", {0}}}};
+  doc["extensionsUsed"] = {"KHR_mesh_quantization"};
+  doc["extensionsRequired"] = {"KHR_mesh_quantization"};
+  const std::string path = writeGlb(test::tempDir("gltf_quant"), "quant", doc, bin);
+
+  const BaseModel b = readGltfBase(path);
+  const Mesh& m = b.neutral;
+  ASSERT_EQ(m.vertexCount(), 3u);
+  EXPECT_LT((m.positions[1] - Vec3(4, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((m.positions[2] - Vec3(0, -4, 4 * 16384 / 32767.0)).norm(), 1e-12);
+  EXPECT_EQ(m.polyVerts, (std::vector<int>{0, 1, 2}));
+  EXPECT_LT(b.poses[0].displacement[0].norm(), 1e-12);
+  EXPECT_LT((b.poses[0].displacement[2] - Vec3(4, 0, -4)).norm(), 1e-12);
+}
+
+/// A triangle with a weights animation of the given interpolation; output
+/// values as given (one target).
+std::string animatedTriangle(const std::string& dir, const std::string& interpolation,
+                             const std::vector<float>& times, const std::vector<float>& values) {
+  Bin bin;
+  json doc = triangleDoc(bin);
+  const size_t t = bin.add(times), v = bin.add(values);
+  doc["bufferViews"].push_back(view(t, times.size() * 4));
+  doc["bufferViews"].push_back(view(v, values.size() * 4));
+  json in = accessor(4, kFloat, times.size(), "SCALAR");
+  in["min"] = {times.front()};
+  in["max"] = {times.back()};
+  doc["accessors"].push_back(in);
+  doc["accessors"].push_back(accessor(5, kFloat, values.size(), "SCALAR"));
+  doc["animations"] = {
+      {{"samplers", {{{"input", 4}, {"output", 5}, {"interpolation", interpolation}}}},
+       {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}},
+                     {{"sampler", 0}, {"target", {{"node", 0}, {"path", "weights"}}}}}}}};
+  return writeFiles(dir, "anim", doc, bin);
+}
+
+TEST(GltfRead, CubicSplineKeepsValuesAndUnnamedAnimationGetsDefaultName) {
+  // Per key: in-tangent, value, out-tangent.
+  const std::string path =
+      animatedTriangle(test::tempDir("gltf_cubic"), "CUBICSPLINE", {0.f, 1.f, 2.f}, {9, 0.f, 9, 8, 1.f, 8, 7, 0.5f, 7});
+  const BaseModel b = readGltfBase(path);
+  ASSERT_EQ(b.sequences.size(), 1u);  // the translation channel is not a weights channel
+  const Sequence& s = b.sequences[0];
+  EXPECT_EQ(s.name, "animation_0");
+  EXPECT_EQ(s.interpolation, Sequence::Interpolation::CubicSpline);
+  EXPECT_EQ(s.times, (std::vector<double>{0, 1, 2}));
+  ASSERT_EQ(s.weights.size(), 3u);
+  EXPECT_DOUBLE_EQ(s.weights[0][0], 0.0);
+  EXPECT_DOUBLE_EQ(s.weights[1][0], 1.0);
+  EXPECT_DOUBLE_EQ(s.weights[2][0], 0.5);
+}
+
+TEST(GltfRead, BrokenAnimationsAreInputErrors) {
+  const std::string dir = test::tempDir("gltf_badanim");
+  // LINEAR needs one value per key and target, not three.
+  std::string path = animatedTriangle(dir, "LINEAR", {0.f, 1.f, 2.f}, {0, 1, 0.5f, 0, 0, 0, 0, 0, 0});
+  expectInputError([&] { readGltfBase(path); }, path, "accessor 5: count is 9");
+  path = animatedTriangle(dir, "LINEAR", {0.f, 2.f, 1.f}, {0, 1, 0.5f});
+  expectInputError([&] { readGltfBase(path); }, path, "not strictly increasing");
+  path = animatedTriangle(dir, "BOUNCY", {0.f, 1.f}, {0, 1});
+  expectInputError([&] { readGltfBase(path); }, path, "interpolation 'BOUNCY'");
+}
+
+TEST(GltfRead, TruncatedGlbIsInputErrorNamingTheFile) {
+  const Shapes s = gridShapes();
+  const std::string dir = test::tempDir("gltf_truncated");
+  const std::string good = dir + "/good.glb";
+  writeGltf(good, s.mesh, s.mesh.positions, s.names, s.targets, &s.anim);
+  const std::string bytes = slurp(good);
+  for (size_t keep : {size_t(3), size_t(19), bytes.size() / 2, bytes.size() - 4}) {
+    const std::string path = dir + "/cut" + std::to_string(keep) + ".glb";
+    spit(path, bytes.substr(0, keep));
+    expectInputError([&] { readGltfMesh(path); }, path, "");
+    expectInputError([&] { readGltfBase(path); }, path, "");
+  }
+  const std::string empty = dir + "/empty.glb";
+  spit(empty, "");
+  expectInputError([&] { readGltfMesh(empty); }, empty, "empty");
+  expectInputError([&] { readGltfMesh(dir + "/missing.glb"); }, dir + "/missing.glb", "cannot open");
+}
+
+TEST(GltfRead, AccessorOutOfRangeIsInputErrorNamingTheFile) {
+  const std::string dir = test::tempDir("gltf_range");
+  {
+    Bin bin;
+    json doc = triangleDoc(bin);
+    doc["accessors"][0]["count"] = 4;  // 48 bytes from a 36-byte view
+    const std::string path = writeFiles(dir, "count", doc, bin);
+    expectInputError([&] { readGltfMesh(path); }, path,
+                     "accessor 0: byteOffset + count*stride exceeds bufferView 0 (length 36)");
+  }
+  {
+    Bin bin;
+    json doc = triangleDoc(bin);
+    doc["accessors"][1]["byteOffset"] = 4;
+    const std::string path = writeFiles(dir, "offset", doc, bin);
+    expectInputError([&] { readGltfMesh(path); }, path, "accessor 1: byteOffset + count*stride exceeds bufferView 1");
+  }
+  {
+    Bin bin;
+    json doc = triangleDoc(bin);
+    doc["bufferViews"][2]["byteLength"] = 1000;  // past the end of the buffer
+    const std::string path = writeFiles(dir, "view", doc, bin);
+    expectInputError([&] { readGltfBase(path); }, path, "bufferView 2: byteOffset + byteLength exceeds buffer 0");
+  }
+  {
+    Bin bin;
+    json doc = triangleDoc(bin);
+    doc["accessors"][0]["count"] = 4000000000ull;  // huge, checked before any allocation
+    const std::string path = writeFiles(dir, "huge", doc, bin);
+    expectInputError([&] { readGltfMesh(path); }, path, "accessor 0:");
+    doc["accessors"][0].erase("bufferView");
+    const std::string path2 = writeFiles(dir, "huge_noview", doc, bin);
+    expectInputError([&] { readGltfMesh(path2); }, path2, "accessor 0:");
+  }
+  {
+    Bin bin;
+    json doc = triangleDoc(bin);
+    doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 42;
+    const std::string path = writeFiles(dir, "noaccessor", doc, bin);
+    expectInputError([&] { readGltfMesh(path); }, path, "accessor 42 does not exist");
+  }
+}
+
+TEST(GltfRead, BadIndicesNumbersAndHierarchiesAreInputErrors) {
+  const std::string dir = test::tempDir("gltf_bad");
+  {
+    Bin bin;
+    json doc = triangleDoc(bin);
+    const size_t i = bin.add(std::vector<uint16_t>{0, 1, 3});
+    doc["bufferViews"][3]["byteOffset"] = i;
+    const std::string path = writeFiles(dir, "index", doc, bin);
+    expectInputError([&] { readGltfMesh(path); }, path, "primitive 0: index 3 (at 2) is out of range (3 vertices)");
+  }
+  {
+    Bin bin;
+    json doc = triangleDoc(bin);
+    const size_t p = bin.add(std::vector<float>{0, 0, 0, std::numeric_limits<float>::quiet_NaN(), 0, 0, 0, 1, 0});
+    doc["bufferViews"][0]["byteOffset"] = p;
+    const std::string path = writeFiles(dir, "nan", doc, bin);
+    expectInputError([&] { readGltfMesh(path); }, path, "accessor 0: element 1 is not a finite number");
+  }
+  {
+    Bin bin;
+    json doc = triangleDoc(bin);
+    doc["nodes"] = {{{"children", {1}}}, {{"children", {0}}}};  // a cycle, and no mesh reachable
+    const std::string path = writeFiles(dir, "cycle", doc, bin);
+    expectInputError([&] { readGltfMesh(path); }, path, "node 0: appears twice");
+  }
+  {
+    Bin bin;
+    json doc = triangleDoc(bin);
+    doc["nodes"][0]["translation"] = {1, 2};
+    const std::string path = writeFiles(dir, "trs", doc, bin);
+    expectInputError([&] { readGltfMesh(path); }, path, "node 0: translation needs 3 numbers");
+  }
+  {
+    Bin bin;
+    json doc = triangleDoc(bin);
+    doc["meshes"][0]["primitives"][0].erase("targets");
+    const std::string path = writeFiles(dir, "notargets", doc, bin);
+    EXPECT_EQ(readGltfMesh(path).vertexCount(), 3u);
+    expectInputError([&] { readGltfBase(path); }, path, "has no morph targets: a base needs blendshapes");
+  }
+  {
+    const std::string path = dir + "/garbage.gltf";
+    spit(path, "{ \"asset\": ");
+    expectInputError([&] { readGltfMesh(path); }, path, "not a valid glTF");
+  }
+}
+
+TEST(GltfRead, NonTriangleModeIsRejectedNamingThePrimitive) {
+  Bin bin;
+  json doc = triangleDoc(bin);
+  doc["meshes"][0]["primitives"].push_back(doc["meshes"][0]["primitives"][0]);
+  doc["meshes"][0]["primitives"][1]["mode"] = 1;  // LINES
+  const std::string path = writeFiles(test::tempDir("gltf_mode"), "lines", doc, bin);
+  expectInputError([&] { readGltfMesh(path); }, path, "primitive 1: mode 1 (LINES) is not supported");
+}
+
+}  // namespace
+}  // namespace ft
