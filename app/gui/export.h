@@ -1,0 +1,48 @@
+// Exports of the animated target (no widgets here, so tests call them):
+// a .glb with one morph target per pose and the timeline as a weight
+// animation, an OBJ sequence, or one OBJ per pose.
+#pragma once
+#include "facetransfer/progress.h"
+#include "facetransfer/sequence.h"
+#include "project.h"
+
+#include <QDialog>
+#include <QString>
+
+class QComboBox;
+class QLineEdit;
+class QSpinBox;
+class QDoubleSpinBox;
+
+namespace ftgui {
+
+/// \pre project has a target and a computed setup. \throw ft::InputError.
+void exportGlb(const Project& project, const QString& path);
+/// Frames firstFrame..lastFrame (inclusive) of the timeline at options.fps.
+/// \return the number of files written (frames).
+size_t exportObjSequence(const Project& project, const QString& dir, int firstFrame, int lastFrame,
+                         const ft::ObjSequenceOptions& options, const ft::ProgressFn& progress = {});
+/// <dir>/<pose>.obj for every pose. \return the number of files.
+size_t exportPoseObjs(const Project& project, const QString& dir, const ft::ProgressFn& progress = {});
+
+class ExportDialog : public QDialog {
+  Q_OBJECT
+public:
+  ExportDialog(Project* project, QWidget* parent = nullptr);
+
+private:
+  void browse();
+  void run();
+  void updateEnabled();
+
+  Project* project_;
+  QComboBox* kind_;
+  QLineEdit* path_;
+  QSpinBox* first_;
+  QSpinBox* last_;
+  QDoubleSpinBox* fps_;
+  QLineEdit* name_;
+  QSpinBox* padding_;
+};
+
+}  // namespace ftgui

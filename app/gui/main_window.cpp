@@ -1,0 +1,1015 @@
+#include "main_window.h"
+
+#include "commands.h"
+#include "export.h"
+#include "landmark_panel.h"
+#include "timeline_widget.h"
+
+#include "facetransfer/error.h"
+#include "facetransfer/io.h"
+#include "facetransfer/sequence.h"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QApplication>
+#include <QCheckBox>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDateTime>
+#include <QDir>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QEventLoop>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QListWidget>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QSettings>
+#include <QSlider>
+#include <QSpinBox>
+#include <QSplitter>
+#include <QStandardPaths>
+#include <QStatusBar>
+#include <QToolBar>
+#include <QVBoxLayout>
+#include <QtConcurrent>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace ftgui {
+
+namespace {
+constexpr int kMaxRecent = 8;
+const char* const kMeshFilter = "Meshes (*.obj *.ply *.off *.stl *.gltf *.glb);;All files (*)";
+const char* const kProjectFilter = "FaceTransfer project (*.ftproj *.json);;All files (*)";
+
+QDoubleSpinBox* spin(double lo, double hi, double step, int decimals, double value) {
+  auto* s = new QDoubleSpinBox;
+  s->setRange(lo, hi);
+  s->setSingleStep(step);
+  s->setDecimals(decimals);
+  s->setValue(value);
+  s->setKeyboardTracking(false);
+  return s;
+}
+
+ft::Points positionsPlus(const ft::Points& neutral, const ft::Points& d, double w) {
+  ft::Points out(neutral.size());
+  for (size_t i = 0; i < neutral.size(); ++i) out[i] = neutral[i] + w * d[i];
+  return out;
+}
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+  resize(1600, 900);
+  buildPanels();
+  buildMenus();
+
+  connect(&project_, &Project::baseChanged, this, &MainWindow::onBaseChanged);
+  connect(&project_, &Project::targetChanged, this, &MainWindow::onTargetChanged);
+  connect(&project_, &Project::setupChanged, this, &MainWindow::onSetupChanged);
+  connect(&project_, &Project::landmarksChanged, this, [this](Model m) {
+    refreshGlyphs(m);
+    views_[int(m)]->render();
+  });
+  connect(&project_, &Project::settingsChanged, this, &MainWindow::writeSettingsWidgets);
+  connect(&project_, &Project::timelineChanged, this, [this] {
+    updateInspector();
+    if (preview_ == Preview::Time) updatePreview();
+  });
+  connect(&project_, &Project::modifiedChanged, this, &MainWindow::updateTitle);
+
+  // Autosave every 30 s while modified, and shortly after each edit.
+  autosaveTimer_.setInterval(30000);
+  connect(&autosaveTimer_, &QTimer::timeout, this, [this] {
+    if (project_.isModified()) autosaveNow();
+  });
+  autosaveTimer_.start();
+  autosaveDebounce_.setSingleShot(true);
+  autosaveDebounce_.setInterval(3000);
+  connect(&autosaveDebounce_, &QTimer::timeout, this, [this] {
+    if (project_.isModified()) autosaveNow();
+  });
+  connect(&project_, &Project::edited, &autosaveDebounce_, QOverload<>::of(&QTimer::start));
+
+  connect(&playTimer_, &QTimer::timeout, this, &MainWindow::tick);
+  connect(&watcher_, &QFutureWatcher<SetupResult>::finished, this, &MainWindow::onSetupFinished);
+  progressPoll_.setInterval(100);
+  connect(&progressPoll_, &QTimer::timeout, this, [this] {
+    if (progressValue_) progress_->setValue(progressValue_->load());
+  });
+  updateTitle();
+  writeSettingsWidgets();
+}
+
+MainWindow::~MainWindow() {
+  if (cancelFlag_) cancelFlag_->store(true);
+  watcher_.waitForFinished();
+}
+
+// === Construction
+
+void MainWindow::buildPanels() {
+  // Views side by side, timeline underneath.
+  auto* viewsBox = new QWidget;
+  auto* viewsLay = new QHBoxLayout(viewsBox);
+  viewsLay->setContentsMargins(0, 0, 0, 0);
+  viewsLay->setSpacing(2);
+  for (int i = 0; i < 2; ++i) {
+    views_[i] = new MeshView;
+    views_[i]->setObjectName(i == 0 ? QStringLiteral("baseView") : QStringLiteral("targetView"));
+    views_[i]->setMinimumSize(200, 200);
+    viewsLay->addWidget(views_[i]);
+    connect(views_[i], &MeshView::cameraMoved, this, [this, i] { syncCamera(i); });
+    connect(views_[i], &MeshView::vertexPicked, this, [this, i](int v) {
+      if (!pickAction_->isChecked()) return;
+      if (Model(i) != landmarks_->model()) {
+        statusBar()->showMessage(tr("Picking is on the %1: switch the model in the Landmarks panel")
+                                     .arg(landmarks_->model() == Model::Base ? tr("base") : tr("target")),
+                                 4000);
+        return;
+      }
+      landmarks_->place(v);
+    });
+  }
+  views_[0]->setTitle(tr("Base"));
+  views_[1]->setTitle(tr("Target"));
+
+  auto* split = new QSplitter(Qt::Vertical);
+  split->addWidget(viewsBox);
+  split->addWidget(buildTimelinePanel());
+  split->setStretchFactor(0, 4);
+  split->setStretchFactor(1, 1);
+  setCentralWidget(split);
+
+  // Landmarks on the left.
+  landmarks_ = new LandmarkPanel(&project_);
+  auto* lmDock = new QDockWidget(tr("Landmarks"), this);
+  lmDock->setObjectName(QStringLiteral("landmarksDock"));
+  lmDock->setWidget(landmarks_);
+  addDockWidget(Qt::LeftDockWidgetArea, lmDock);
+  connect(landmarks_, &LandmarkPanel::currentChanged, this, [this] {
+    refreshGlyphs(Model::Base);
+    refreshGlyphs(Model::Target);
+    renderBoth();
+  });
+  connect(landmarks_, &LandmarkPanel::modelChanged, this, [this] {
+    refreshGlyphs(Model::Base);
+    refreshGlyphs(Model::Target);
+    renderBoth();
+  });
+
+  // Poses and settings on the right.
+  auto* right = new QWidget;
+  auto* rl = new QVBoxLayout(right);
+  auto* posesBox = new QGroupBox(tr("Poses"));
+  auto* pl = new QVBoxLayout(posesBox);
+  poses_ = new QListWidget;
+  poses_->setObjectName(QStringLiteral("poseList"));
+  pl->addWidget(poses_);
+  auto* wl = new QHBoxLayout;
+  wl->addWidget(new QLabel(tr("Weight")));
+  poseWeight_ = new QSlider(Qt::Horizontal);
+  poseWeight_->setRange(0, 100);
+  poseWeight_->setValue(100);
+  poseWeightLabel_ = new QLabel(QStringLiteral("1.00"));
+  wl->addWidget(poseWeight_);
+  wl->addWidget(poseWeightLabel_);
+  pl->addLayout(wl);
+  connect(poses_, &QListWidget::currentRowChanged, this, [this](int row) {
+    pose_ = row;
+    preview_ = row >= 0 ? Preview::Pose : Preview::Neutral;
+    updatePreview();
+  });
+  connect(poseWeight_, &QSlider::valueChanged, this, [this](int v) {
+    poseWeightValue_ = v / 100.0;
+    poseWeightLabel_->setText(QString::number(poseWeightValue_, 'f', 2));
+    if (pose_ >= 0) preview_ = Preview::Pose;
+    updatePreview();
+  });
+  rl->addWidget(posesBox, 1);
+  rl->addWidget(buildSettingsPanel());
+  auto* rightDock = new QDockWidget(tr("Poses & method"), this);
+  rightDock->setObjectName(QStringLiteral("posesDock"));
+  rightDock->setWidget(right);
+  addDockWidget(Qt::RightDockWidgetArea, rightDock);
+  resizeDocks({lmDock, rightDock}, {290, 270}, Qt::Horizontal);
+}
+
+QWidget* MainWindow::buildSettingsPanel() {
+  auto* box = new QGroupBox(tr("Transfer settings"));
+  auto* form = new QFormLayout(box);
+  method_ = new QComboBox;
+  method_->addItem(tr("Vertex (§4, detail)"), int(ft::Method::Vertex));
+  method_->addItem(tr("Cluster (§3, smooth)"), int(ft::Method::Cluster));
+  form->addRow(tr("Method"), method_);
+  radius_ = spin(0.01, 2, 0.05, 3, 0.35);
+  a_ = spin(0, 100, 1, 2, 10);
+  b_ = spin(0, 2, 0.05, 3, 0.75);
+  p_ = spin(0.5, 20, 0.5, 2, 6);
+  form->addRow(tr("Radius r"), radius_);
+  form->addRow(tr("Falloff a"), a_);
+  form->addRow(tr("Peak b"), b_);
+  form->addRow(tr("Power p"), p_);
+  smooth_ = new QSpinBox;
+  smooth_->setRange(0, 10);
+  form->addRow(tr("Smoothing rings"), smooth_);
+  eyelid_ = new QCheckBox(tr("Eyelid correction"));
+  form->addRow(eyelid_);
+  geodesic_ = new QComboBox;
+  geodesic_->addItem(tr("Fast marching"), int(ft::GeodesicAlgorithm::FastMarching));
+  geodesic_->addItem(tr("Exact (CGAL)"), int(ft::GeodesicAlgorithm::Exact));
+  geodesic_->addItem(tr("Dijkstra (fast)"), int(ft::GeodesicAlgorithm::Dijkstra));
+  form->addRow(tr("Geodesics"), geodesic_);
+  auto* row = new QHBoxLayout;
+  apply_ = new QPushButton(tr("Apply"));
+  apply_->setObjectName(QStringLiteral("applyButton"));
+  cancel_ = new QPushButton(tr("Cancel"));
+  cancel_->setEnabled(false);
+  row->addWidget(apply_);
+  row->addWidget(cancel_);
+  form->addRow(row);
+  progress_ = new QProgressBar;
+  progress_->setRange(0, 1000);
+  progress_->setValue(0);
+  progress_->setTextVisible(false);
+  form->addRow(progress_);
+  connect(apply_, &QPushButton::clicked, this, &MainWindow::startSetup);
+  connect(cancel_, &QPushButton::clicked, this, &MainWindow::cancelSetup);
+  connect(method_, QOverload<int>::of(&QComboBox::currentIndexChanged), this, [this] {
+    const bool cluster = method_->currentData().toInt() == int(ft::Method::Cluster);
+    for (QWidget* w : {static_cast<QWidget*>(radius_), static_cast<QWidget*>(a_),
+                       static_cast<QWidget*>(b_), static_cast<QWidget*>(p_)})
+      w->setEnabled(cluster);
+    eyelid_->setEnabled(!cluster);
+  });
+  return box;
+}
+
+QWidget* MainWindow::buildTimelinePanel() {
+  auto* panel = new QWidget;
+  auto* lay = new QVBoxLayout(panel);
+  lay->setContentsMargins(4, 2, 4, 2);
+  auto* bar = new QHBoxLayout;
+  auto* add = new QPushButton(tr("Add pose at cursor"));
+  auto* del = new QPushButton(tr("Delete clip"));
+  auto* reset = new QPushButton(tr("Reset"));
+  play_ = new QPushButton(tr("Play"));
+  loop_ = new QCheckBox(tr("Loop"));
+  loop_->setChecked(true);
+  fps_ = spin(1, 240, 1, 0, 30);
+  timeLabel_ = new QLabel;
+  timeLabel_->setMinimumWidth(130);
+  bar->addWidget(add);
+  bar->addWidget(del);
+  bar->addWidget(reset);
+  bar->addSpacing(16);
+  bar->addWidget(play_);
+  bar->addWidget(loop_);
+  bar->addWidget(new QLabel(tr("fps")));
+  bar->addWidget(fps_);
+  bar->addWidget(timeLabel_);
+  bar->addStretch();
+  lay->addLayout(bar);
+
+  auto* body = new QHBoxLayout;
+  timeline_ = new TimelineWidget(&project_);
+  timeline_->setObjectName(QStringLiteral("timeline"));
+  auto* scroll = new QScrollArea;
+  scroll->setWidget(timeline_);
+  scroll->setWidgetResizable(true);
+  scroll->setMinimumHeight(130);
+  body->addWidget(scroll, 1);
+
+  auto* insp = new QGroupBox(tr("Clip"));
+  auto* form = new QFormLayout(insp);
+  clipPose_ = new QLabel(tr("(none)"));
+  clipStart_ = spin(0, 10000, 0.1, 3, 0);
+  clipEnd_ = spin(0, 10000, 0.1, 3, 1);
+  clipWeight_ = spin(-2, 2, 0.05, 3, 1);
+  clipEaseIn_ = spin(-1, 1000, 0.05, 3, -1);
+  clipEaseOut_ = spin(-1, 1000, 0.05, 3, -1);
+  clipEaseIn_->setSpecialValueText(tr("auto"));
+  clipEaseOut_->setSpecialValueText(tr("auto"));
+  form->addRow(tr("Pose"), clipPose_);
+  form->addRow(tr("Start (s)"), clipStart_);
+  form->addRow(tr("End (s)"), clipEnd_);
+  form->addRow(tr("Weight"), clipWeight_);
+  form->addRow(tr("Ease in (s)"), clipEaseIn_);
+  form->addRow(tr("Ease out (s)"), clipEaseOut_);
+  insp->setMaximumWidth(230);
+  body->addWidget(insp);
+  lay->addLayout(body, 1);
+
+  connect(add, &QPushButton::clicked, this, [this] {
+    if (pose_ < 0 || !project_.base()) {
+      statusBar()->showMessage(tr("Select a pose in the pose list first"), 4000);
+      return;
+    }
+    const double t = timeline_->time();
+    addClip(QString::fromStdString(project_.base()->poses[size_t(pose_)].name), t, t + 1.0);
+  });
+  connect(del, &QPushButton::clicked, this, [this] {
+    const int s = timeline_->selected();
+    if (s < 0) return;
+    ft::Timeline t = project_.timeline();
+    t.clips.erase(t.clips.begin() + s);
+    project_.undoStack()->push(new TimelineCommand(&project_, project_.timeline(), t, tr("Delete clip")));
+  });
+  connect(reset, &QPushButton::clicked, this, [this] {
+    ft::Timeline t = project_.timeline();
+    t.clips.clear();
+    project_.undoStack()->push(new TimelineCommand(&project_, project_.timeline(), t, tr("Reset timeline")));
+  });
+  connect(play_, &QPushButton::clicked, this, [this] { setPlaying(!isPlaying()); });
+  connect(fps_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this](double f) {
+    if (f == project_.timeline().fps) return;
+    ft::Timeline t = project_.timeline();
+    t.fps = f;
+    project_.undoStack()->push(new TimelineCommand(&project_, project_.timeline(), t, tr("Frame rate")));
+    if (isPlaying()) playTimer_.setInterval(int(1000 / f));
+  });
+  connect(timeline_, &TimelineWidget::timeChanged, this, [this](double t) {
+    preview_ = Preview::Time;
+    timeLabel_->setText(tr("t = %1 s  (frame %2)").arg(t, 0, 'f', 2).arg(int(std::lround(t * project_.timeline().fps))));
+    updatePreview();
+  });
+  connect(timeline_, &TimelineWidget::selectionChanged, this, &MainWindow::updateInspector);
+
+  auto edit = [this](QDoubleSpinBox* s, std::function<void(ft::Clip&, double)> f, QString text) {
+    connect(s, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this, f, text](double v) {
+      if (!updatingInspector_) editSelectedClip([&](ft::Clip& c) { f(c, v); }, text);
+    });
+  };
+  edit(clipStart_, [](ft::Clip& c, double v) { c.start = std::min(v, c.end - 0.01); }, tr("Clip start"));
+  edit(clipEnd_, [](ft::Clip& c, double v) { c.end = std::max(v, c.start + 0.01); }, tr("Clip end"));
+  edit(clipWeight_, [](ft::Clip& c, double v) { c.weight = v; }, tr("Clip weight"));
+  edit(clipEaseIn_, [](ft::Clip& c, double v) { c.easeIn = v; }, tr("Clip ease in"));
+  edit(clipEaseOut_, [](ft::Clip& c, double v) { c.easeOut = v; }, tr("Clip ease out"));
+  updateInspector();
+  return panel;
+}
+
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("&New project"), this, [this] {
+    if (maybeSave()) project_.clear();
+  }, QKeySequence::New);
+  file->addAction(tr("&Open project…"), this, [this] {
+    if (!maybeSave()) return;
+    const QString f = QFileDialog::getOpenFileName(this, tr("Open project"), QString(), tr(kProjectFilter));
+    if (!f.isEmpty()) openProject(f);
+  }, QKeySequence::Open);
+  recentMenu_ = file->addMenu(tr("Open &recent"));
+  rebuildRecentMenu();
+  file->addAction(tr("&Save project"), this, [this] {
+    QString f = project_.projectFile();
+    if (f.isEmpty()) f = QFileDialog::getSaveFileName(this, tr("Save project"), QString(), tr(kProjectFilter));
+    if (!f.isEmpty()) saveProject(f);
+  }, QKeySequence::Save);
+  file->addAction(tr("Save project &as…"), this, [this] {
+    const QString f = QFileDialog::getSaveFileName(this, tr("Save project as"), project_.projectFile(), tr(kProjectFilter));
+    if (!f.isEmpty()) saveProject(f);
+  }, QKeySequence::SaveAs);
+  file->addSeparator();
+  file->addAction(tr("Open &base…"), this, [this] {
+    const QString m = QFileDialog::getOpenFileName(this, tr("Open base mesh or glTF with morph targets"),
+                                                   QString(), tr(kMeshFilter));
+    if (m.isEmpty()) return;
+    QString shapes;
+    const QString ext = QFileInfo(m).suffix().toLower();
+    if (ext != QLatin1String("gltf") && ext != QLatin1String("glb")) {
+      const QString guess = QFileInfo(m).dir().filePath(QStringLiteral("shapes"));
+      shapes = QFileDialog::getExistingDirectory(this, tr("Folder of blendshape OBJs"),
+                                                 QFileInfo::exists(guess) ? guess : QFileInfo(m).path());
+      if (shapes.isEmpty()) return;
+    }
+    openBase(m, shapes);
+  });
+  file->addAction(tr("Open &target…"), this, [this] {
+    const QString m = QFileDialog::getOpenFileName(this, tr("Open target mesh"), QString(), tr(kMeshFilter));
+    if (!m.isEmpty()) openTarget(m);
+  });
+  file->addAction(tr("Import base landmarks…"), this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, tr("Base landmarks"), QString(), tr("Landmarks (*.json)"));
+    if (!f.isEmpty()) importLandmarks(Model::Base, f);
+  });
+  file->addAction(tr("Import target landmarks…"), this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, tr("Target landmarks"), QString(), tr("Landmarks (*.json)"));
+    if (!f.isEmpty()) importLandmarks(Model::Target, f);
+  });
+  file->addSeparator();
+  file->addAction(tr("&Export…"), this, [this] {
+    ExportDialog d(&project_, this);
+    d.exec();
+  }, QKeySequence(tr("Ctrl+E")));
+  file->addSeparator();
+  file->addAction(tr("&Quit"), this, &QWidget::close, QKeySequence::Quit);
+
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  QAction* undo = project_.undoStack()->createUndoAction(this, tr("&Undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = project_.undoStack()->createRedoAction(this, tr("&Redo"));
+  redo->setShortcut(QKeySequence::Redo);
+  edit->addAction(undo);
+  edit->addAction(redo);
+
+  // View toolbar and menu share the actions.
+  QMenu* viewMenu = menuBar()->addMenu(tr("&View"));
+  QToolBar* tb = addToolBar(tr("View"));
+  tb->setObjectName(QStringLiteral("viewToolbar"));
+  linkAction_ = new QAction(tr("Link cameras"), this);
+  linkAction_->setCheckable(true);
+  linkAction_->setChecked(true);
+  connect(linkAction_, &QAction::toggled, this, &MainWindow::setCamerasLinked);
+  auto preset = [this](const QString& name, MeshView::Preset p, const QString& key) {
+    auto* a = new QAction(name, this);
+    a->setShortcut(QKeySequence(key));
+    connect(a, &QAction::triggered, this, [this, p] {
+      views_[0]->setPreset(p);
+      if (!linkAction_->isChecked()) views_[1]->setPreset(p);
+      renderBoth();
+    });
+    return a;
+  };
+  QAction* front = preset(tr("Front"), MeshView::Preset::Front, QStringLiteral("1"));
+  QAction* side = preset(tr("Side"), MeshView::Preset::Side, QStringLiteral("3"));
+  QAction* top = preset(tr("Top"), MeshView::Preset::Top, QStringLiteral("7"));
+  auto* frame = new QAction(tr("Frame all"), this);
+  frame->setShortcut(QKeySequence(QStringLiteral("F")));
+  connect(frame, &QAction::triggered, this, [this] {
+    views_[0]->frameAll();
+    views_[1]->frameAll();
+    renderBoth();
+  });
+  auto* displayGroup = new QActionGroup(this);
+  const std::pair<QString, MeshView::Display> modes[] = {{tr("Shaded"), MeshView::Display::Shaded},
+                                                         {tr("Wireframe"), MeshView::Display::Wireframe},
+                                                         {tr("Shaded + edges"), MeshView::Display::ShadedEdges}};
+  QList<QAction*> displayActions;
+  for (const auto& [name, mode] : modes) {
+    auto* a = displayGroup->addAction(name);
+    a->setCheckable(true);
+    a->setChecked(mode == MeshView::Display::Shaded);
+    const MeshView::Display m = mode;
+    connect(a, &QAction::triggered, this, [this, m] {
+      views_[0]->setDisplay(m);
+      views_[1]->setDisplay(m);
+      renderBoth();
+    });
+    displayActions << a;
+  }
+  regionsAction_ = new QAction(tr("Regions"), this);
+  regionsAction_->setCheckable(true);
+  regionsAction_->setToolTip(tr("Colour the 14 geodesic regions (METHOD.md §4.1) on both models"));
+  connect(regionsAction_, &QAction::toggled, this, &MainWindow::setShowRegions);
+  pickAction_ = new QAction(tr("Pick landmarks"), this);
+  pickAction_->setCheckable(true);
+  pickAction_->setChecked(true);
+  pickAction_->setToolTip(tr("A click on the model places the current landmark"));
+  auto* playAction = new QAction(tr("Play/Pause"), this);
+  playAction->setShortcut(QKeySequence(Qt::Key_Space));
+  connect(playAction, &QAction::triggered, this, [this] { setPlaying(!isPlaying()); });
+  addAction(playAction);
+
+  for (QAction* a : {linkAction_, front, side, top, frame}) tb->addAction(a), viewMenu->addAction(a);
+  tb->addSeparator();
+  viewMenu->addSeparator();
+  for (QAction* a : displayActions) tb->addAction(a), viewMenu->addAction(a);
+  tb->addSeparator();
+  viewMenu->addSeparator();
+  for (QAction* a : {regionsAction_, pickAction_}) tb->addAction(a), viewMenu->addAction(a);
+  viewMenu->addAction(playAction);
+}
+
+// === Messages, title, recent files
+
+void MainWindow::showError(const QString& title, const QString& text) {
+  if (prompts_) QMessageBox::critical(this, title, text);
+  else std::cerr << title.toStdString() << ": " << text.toStdString() << "\n";
+  statusBar()->showMessage(text, 8000);
+}
+
+void MainWindow::updateTitle() {
+  const QString name = project_.projectFile().isEmpty() ? tr("Untitled")
+                                                        : QFileInfo(project_.projectFile()).fileName();
+  setWindowTitle(QStringLiteral("%1%2 — FaceTransfer").arg(name, project_.isModified() ? "*" : ""));
+}
+
+bool MainWindow::maybeSave() {
+  if (!project_.isModified() || !prompts_) return true;
+  const auto r = QMessageBox::warning(this, tr("Unsaved changes"),
+                                      tr("The project has unsaved changes. Save them?"),
+                                      QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+  if (r == QMessageBox::Cancel) return false;
+  if (r == QMessageBox::Discard) return true;
+  QString f = project_.projectFile();
+  if (f.isEmpty()) f = QFileDialog::getSaveFileName(this, tr("Save project"), QString(), tr(kProjectFilter));
+  return !f.isEmpty() && saveProject(f);
+}
+
+void MainWindow::addRecent(const QString& file) {
+  QSettings s;
+  QStringList r = s.value(QStringLiteral("recent")).toStringList();
+  r.removeAll(file);
+  r.prepend(file);
+  while (r.size() > kMaxRecent) r.removeLast();
+  s.setValue(QStringLiteral("recent"), r);
+  rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+  recentMenu_->clear();
+  const QStringList r = QSettings().value(QStringLiteral("recent")).toStringList();
+  for (const QString& f : r)
+    recentMenu_->addAction(QFileInfo(f).fileName() + QStringLiteral("   ") + QFileInfo(f).path(), this, [this, f] {
+      if (maybeSave()) openProject(f);
+    });
+  recentMenu_->setEnabled(!r.isEmpty());
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+  if (!maybeSave()) {
+    e->ignore();
+    return;
+  }
+  setPlaying(false);
+  // A clean exit leaves no autosave to recover.
+  QFile::remove(autosavePath());
+  e->accept();
+}
+
+// === Files
+
+bool MainWindow::openBase(const QString& mesh, const QString& shapesDir) {
+  QApplication::setOverrideCursor(Qt::WaitCursor);
+  try {
+    project_.loadBase(mesh, shapesDir);
+  } catch (const std::exception& e) {
+    QApplication::restoreOverrideCursor();
+    showError(tr("Cannot open the base"), QString::fromStdString(e.what()));
+    return false;
+  }
+  QApplication::restoreOverrideCursor();
+  statusBar()->showMessage(tr("Base: %1 vertices, %2 poses")
+                               .arg(project_.base()->neutral.vertexCount())
+                               .arg(project_.base()->poses.size()), 5000);
+  return true;
+}
+
+bool MainWindow::openTarget(const QString& mesh) {
+  try {
+    project_.loadTarget(mesh);
+  } catch (const std::exception& e) {
+    showError(tr("Cannot open the target"), QString::fromStdString(e.what()));
+    return false;
+  }
+  return true;
+}
+
+bool MainWindow::importLandmarks(Model m, const QString& file) {
+  const ft::Mesh* mesh = project_.mesh(m);
+  if (!mesh) {
+    showError(tr("Cannot import landmarks"), tr("Open the %1 mesh first").arg(m == Model::Base ? tr("base") : tr("target")));
+    return false;
+  }
+  try {
+    const PointArray pts = toPoints(ft::readLandmarks(file.toStdString(), *mesh));
+    // One undoable step per point keeps the history uniform.
+    project_.undoStack()->beginMacro(tr("Import landmarks"));
+    for (int p = 0; p < kPointCount; ++p)
+      project_.undoStack()->push(new SetPointCommand(&project_, m, p, pts[p]));
+    project_.undoStack()->endMacro();
+  } catch (const std::exception& e) {
+    showError(tr("Cannot import landmarks"), QString::fromStdString(e.what()));
+    return false;
+  }
+  return true;
+}
+
+bool MainWindow::openProject(const QString& file) {
+  QApplication::setOverrideCursor(Qt::WaitCursor);
+  try {
+    project_.open(file);
+  } catch (const std::exception& e) {
+    QApplication::restoreOverrideCursor();
+    showError(tr("Cannot open the project"), QString::fromStdString(e.what()));
+    return false;
+  }
+  QApplication::restoreOverrideCursor();
+  addRecent(project_.projectFile());
+  updateTitle();
+  return true;
+}
+
+bool MainWindow::saveProject(const QString& file) {
+  try {
+    project_.save(file);
+  } catch (const std::exception& e) {
+    showError(tr("Cannot save the project"), QString::fromStdString(e.what()));
+    return false;
+  }
+  QFile::remove(QFileInfo(file).absoluteFilePath() + QStringLiteral(".autosave"));
+  addRecent(project_.projectFile());
+  updateTitle();
+  statusBar()->showMessage(tr("Saved %1").arg(project_.projectFile()), 4000);
+  return true;
+}
+
+// === Model changes
+
+void MainWindow::onBaseChanged() {
+  const ft::BaseModel* b = project_.base();
+  baseDisplacements_.clear();
+  poses_->clear();
+  pose_ = -1;
+  preview_ = Preview::Neutral;
+  if (b) {
+    for (const auto& p : b->poses) {
+      baseDisplacements_.push_back(p.displacement);
+      poses_->addItem(QString::fromStdString(p.name));
+    }
+  }
+  views_[0]->setMesh(b ? &b->neutral : nullptr);
+  views_[0]->setTitle(b ? tr("Base: %1  (%2 vertices, %3 poses)")
+                              .arg(QFileInfo(project_.basePath()).fileName())
+                              .arg(b->neutral.vertexCount())
+                              .arg(b->poses.size())
+                        : tr("Base"));
+  refreshGlyphs(Model::Base);
+  syncCamera(1);
+  renderBoth();
+}
+
+void MainWindow::onTargetChanged() {
+  const ft::Mesh* t = project_.target();
+  views_[1]->setMesh(t);
+  views_[1]->setTitle(t ? tr("Target: %1  (%2 vertices)")
+                              .arg(QFileInfo(project_.targetPath()).fileName())
+                              .arg(t->vertexCount())
+                        : tr("Target"));
+  refreshGlyphs(Model::Target);
+  syncCamera(0);
+  renderBoth();
+}
+
+void MainWindow::onSetupChanged() {
+  refreshRegions();
+  updatePreview();
+}
+
+void MainWindow::refreshGlyphs(Model m) {
+  views_[int(m)]->setPoints(project_.points(m), landmarks_ && landmarks_->model() == m ? landmarks_->current() : -1);
+}
+
+void MainWindow::refreshRegions() {
+  const ft::TransferSetup* s = project_.setup();
+  const bool on = regionsAction_ && regionsAction_->isChecked() && s;
+  views_[0]->setRegions(on ? s->baseRegions().label : std::vector<int>{});
+  views_[1]->setRegions(on ? s->targetRegions().label : std::vector<int>{});
+  renderBoth();
+}
+
+void MainWindow::setShowRegions(bool on) {
+  if (regionsAction_->isChecked() != on) regionsAction_->setChecked(on);
+  if (on && !project_.setup())
+    statusBar()->showMessage(tr("Regions appear once the setup is computed (Apply)"), 5000);
+  refreshRegions();
+}
+
+void MainWindow::setCamerasLinked(bool on) {
+  if (linkAction_->isChecked() != on) linkAction_->setChecked(on);
+  if (on) syncCamera(0);
+  renderBoth();
+}
+
+void MainWindow::syncCamera(int from) {
+  if (syncing_ || !linkAction_ || !linkAction_->isChecked()) return;
+  const int to = 1 - from;
+  if (!views_[from]->hasMesh() || !views_[to]->hasMesh()) return;
+  syncing_ = true;
+  views_[to]->followCamera(*views_[from]);
+  views_[to]->render();
+  syncing_ = false;
+}
+
+void MainWindow::renderBoth() {
+  views_[0]->render();
+  views_[1]->render();
+}
+
+QImage MainWindow::renderViews() {
+  const QImage a = views_[0]->renderImage(), b = views_[1]->renderImage();
+  QImage out(a.width() + b.width(), std::max(a.height(), b.height()), QImage::Format_RGB888);
+  out.fill(Qt::black);
+  for (int y = 0; y < a.height(); ++y) memcpy(out.scanLine(y), a.constScanLine(y), size_t(a.width()) * 3);
+  for (int y = 0; y < b.height(); ++y)
+    memcpy(out.scanLine(y) + size_t(a.width()) * 3, b.constScanLine(y), size_t(b.width()) * 3);
+  return out;
+}
+
+// === Preview
+
+void MainWindow::selectPose(int index) { poses_->setCurrentRow(index); }
+
+void MainWindow::setPoseWeight(double w) { poseWeight_->setValue(int(std::lround(w * 100))); }
+
+void MainWindow::setTime(double t) {
+  timeline_->setTime(t);
+  preview_ = Preview::Time;
+  updatePreview();
+}
+
+void MainWindow::updatePreview() {
+  const ft::BaseModel* b = project_.base();
+  const ft::Mesh* t = project_.target();
+  const auto& tp = project_.transferredPoses();
+  const bool haveTransfer = t && b && tp.size() == b->poses.size();
+  if (preview_ == Preview::Pose && b && pose_ >= 0 && pose_ < int(b->poses.size())) {
+    // base: neutral + w*D; target: neutral + w*transferred (METHOD.md §2, §4.3)
+    views_[0]->setPositions(positionsPlus(b->neutral.positions, baseDisplacements_[size_t(pose_)], poseWeightValue_));
+    if (t) views_[1]->setPositions(haveTransfer ? positionsPlus(t->positions, tp[size_t(pose_)], poseWeightValue_) : t->positions);
+  } else if (preview_ == Preview::Time && b) {
+    const auto w = project_.timeline().weightsAt(timeline_->time(), project_.poseNames());
+    ft::Points out;
+    ft::evaluateFrame(b->neutral.positions, baseDisplacements_, w, out);
+    views_[0]->setPositions(out);
+    if (t) {
+      if (haveTransfer) ft::evaluateFrame(t->positions, tp, w, out);
+      views_[1]->setPositions(haveTransfer ? out : t->positions);
+    }
+  } else {
+    if (b) views_[0]->setPositions(b->neutral.positions);
+    if (t) views_[1]->setPositions(t->positions);
+  }
+  renderBoth();
+}
+
+// === Setup on a worker
+
+void MainWindow::readSettingsWidgets() {
+  ft::Settings s = project_.settings();
+  s.method = ft::Method(method_->currentData().toInt());
+  s.cluster.radius = radius_->value();
+  s.cluster.a = a_->value();
+  s.cluster.b = b_->value();
+  s.cluster.p = p_->value();
+  s.smoothDepth = smooth_->value();
+  s.eyelidCorrection = eyelid_->isChecked();
+  s.geodesic = ft::GeodesicAlgorithm(geodesic_->currentData().toInt());
+  project_.setSettings(s);
+}
+
+void MainWindow::writeSettingsWidgets() {
+  const ft::Settings& s = project_.settings();
+  method_->setCurrentIndex(method_->findData(int(s.method)));
+  radius_->setValue(s.cluster.radius);
+  a_->setValue(s.cluster.a);
+  b_->setValue(s.cluster.b);
+  p_->setValue(s.cluster.p);
+  smooth_->setValue(s.smoothDepth);
+  eyelid_->setChecked(s.eyelidCorrection);
+  geodesic_->setCurrentIndex(geodesic_->findData(int(s.geodesic)));
+  const bool cluster = s.method == ft::Method::Cluster;
+  for (QWidget* w : {static_cast<QWidget*>(radius_), static_cast<QWidget*>(a_),
+                     static_cast<QWidget*>(b_), static_cast<QWidget*>(p_)})
+    w->setEnabled(cluster);
+}
+
+bool MainWindow::setupRunning() const { return watcher_.isRunning(); }
+
+void MainWindow::startSetup() {
+  if (setupRunning()) return;
+  if (!project_.base() || !project_.target()) {
+    showError(tr("Cannot compute the setup"), tr("Open a base and a target first"));
+    emit setupFinished(false);
+    return;
+  }
+  for (Model m : {Model::Base, Model::Target})
+    if (!project_.landmarksComplete(m)) {
+      showError(tr("Cannot compute the setup"),
+                tr("Place all 16 points on the %1 first").arg(m == Model::Base ? tr("base") : tr("target")));
+      emit setupFinished(false);
+      return;
+    }
+  readSettingsWidgets();
+  setupBase_ = project_.baseShared();
+  setupTarget_ = project_.targetShared();
+  const auto base = setupBase_;
+  const auto target = setupTarget_;
+  const ft::Landmarks bl = project_.landmarks(Model::Base), tl = project_.landmarks(Model::Target);
+  const ft::Settings settings = project_.settings();
+  cancelFlag_ = std::make_shared<std::atomic<bool>>(false);
+  progressValue_ = std::make_shared<std::atomic<int>>(0);
+  const auto cancel = cancelFlag_;
+  const auto progress = progressValue_;
+  apply_->setEnabled(false);
+  cancel_->setEnabled(true);
+  progress_->setValue(0);
+  progressPoll_.start();
+  statusBar()->showMessage(tr("Computing the transfer setup…"));
+  watcher_.setFuture(QtConcurrent::run([=]() -> SetupResult {
+    SetupResult r;
+    // Setup 0..80 %, the poses 80..100 %; a false return cancels (ft::Cancelled).
+    auto scaled = [cancel, progress](double lo, double hi) -> ft::ProgressFn {
+      return [=](const std::string&, double f) {
+        progress->store(int(1000 * (lo + (hi - lo) * std::clamp(f, 0.0, 1.0))));
+        return !cancel->load();
+      };
+    };
+    try {
+      auto setup = std::make_shared<ft::TransferSetup>(base->neutral, bl, *target, tl, settings, scaled(0, 0.8));
+      r.poses = ft::transferPoses(*setup, *base, scaled(0.8, 1.0));
+      r.setup = std::move(setup);
+    } catch (const ft::Cancelled&) {
+      r.cancelled = true;
+    } catch (const std::exception& e) {
+      r.error = QString::fromStdString(e.what());
+    }
+    return r;
+  }));
+}
+
+void MainWindow::cancelSetup() {
+  if (cancelFlag_) cancelFlag_->store(true);
+}
+
+void MainWindow::onSetupFinished() {
+  progressPoll_.stop();
+  apply_->setEnabled(true);
+  cancel_->setEnabled(false);
+  SetupResult r = watcher_.result();
+  if (r.cancelled) {
+    progress_->setValue(0);
+    statusBar()->showMessage(tr("Setup cancelled"), 4000);
+    emit setupFinished(false);
+    return;
+  }
+  if (!r.error.isEmpty()) {
+    progress_->setValue(0);
+    showError(tr("The setup failed"), r.error);
+    emit setupFinished(false);
+    return;
+  }
+  if (setupBase_ != project_.baseShared() || setupTarget_ != project_.targetShared()) {
+    statusBar()->showMessage(tr("The models changed while computing: apply again"), 5000);
+    emit setupFinished(false);
+    return;
+  }
+  progress_->setValue(1000);
+  const QString warn = r.setup->warnings().empty() ? QString()
+                       : QStringLiteral("  (") + QString::fromStdString(r.setup->warnings().front()) + ")";
+  project_.setSetup(std::move(r.setup), std::move(r.poses));
+  statusBar()->showMessage(tr("Setup ready: %1 poses transferred%2").arg(project_.transferredPoses().size()).arg(warn), 6000);
+  emit setupFinished(true);
+}
+
+bool MainWindow::computeSetupBlocking() {
+  QEventLoop loop;
+  bool ok = false;
+  auto c = connect(this, &MainWindow::setupFinished, &loop, [&](bool r) {
+    ok = r;
+    loop.quit();
+  });
+  startSetup();
+  if (setupRunning()) loop.exec();
+  disconnect(c);
+  return ok && project_.setup();
+}
+
+// === Timeline
+
+void MainWindow::addClip(const QString& pose, double start, double end) {
+  ft::Timeline t = project_.timeline();
+  ft::Clip c;
+  c.pose = pose.toStdString();
+  c.start = start;
+  c.end = end;
+  t.clips.push_back(c);
+  project_.undoStack()->push(new TimelineCommand(&project_, project_.timeline(), t, tr("Add clip %1").arg(pose)));
+  timeline_->setSelected(int(t.clips.size()) - 1);
+}
+
+void MainWindow::editSelectedClip(const std::function<void(ft::Clip&)>& edit, const QString& text) {
+  const int s = timeline_->selected();
+  if (s < 0 || s >= int(project_.timeline().clips.size())) return;
+  ft::Timeline t = project_.timeline();
+  edit(t.clips[size_t(s)]);
+  project_.undoStack()->push(new TimelineCommand(&project_, project_.timeline(), t, text));
+}
+
+void MainWindow::updateInspector() {
+  updatingInspector_ = true;
+  const int s = timeline_->selected();
+  const auto& clips = project_.timeline().clips;
+  const bool on = s >= 0 && s < int(clips.size());
+  for (QDoubleSpinBox* w : {clipStart_, clipEnd_, clipWeight_, clipEaseIn_, clipEaseOut_}) w->setEnabled(on);
+  if (on) {
+    const ft::Clip& c = clips[size_t(s)];
+    clipPose_->setText(QString::fromStdString(c.pose));
+    clipStart_->setValue(c.start);
+    clipEnd_->setValue(c.end);
+    clipWeight_->setValue(c.weight);
+    clipEaseIn_->setValue(c.easeIn < 0 ? -1 : c.easeIn);
+    clipEaseOut_->setValue(c.easeOut < 0 ? -1 : c.easeOut);
+  } else {
+    clipPose_->setText(tr("(none)"));
+  }
+  if (fps_->value() != project_.timeline().fps) fps_->setValue(project_.timeline().fps);
+  updatingInspector_ = false;
+}
+
+void MainWindow::setPlaying(bool on) {
+  if (on == isPlaying()) return;
+  if (on) {
+    if (project_.timeline().duration() <= 0) return;
+    playTimer_.start(int(1000 / std::max(1.0, project_.timeline().fps)));
+  } else {
+    playTimer_.stop();
+  }
+  play_->setText(on ? tr("Pause") : tr("Play"));
+}
+
+void MainWindow::tick() {
+  const double fps = std::max(1.0, project_.timeline().fps);
+  const double d = project_.timeline().duration();
+  double t = timeline_->time() + 1 / fps;
+  if (t > d + 1e-9) {
+    if (loop_->isChecked()) {
+      t = 0;
+    } else {
+      setPlaying(false);
+      t = d;
+    }
+  }
+  setTime(t);
+}
+
+// === Autosave
+
+QString MainWindow::autosavePath() const {
+  if (!project_.projectFile().isEmpty()) return project_.projectFile() + QStringLiteral(".autosave");
+  const QString dir = QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation);
+  return QDir(dir).filePath(QStringLiteral("untitled.ftproj.autosave"));
+}
+
+bool MainWindow::autosaveNow() {
+  if (!project_.base() && !project_.target()) return false;
+  const QString path = autosavePath();
+  QDir().mkpath(QFileInfo(path).absolutePath());
+  try {
+    nlohmann::json j = nlohmann::json::parse(project_.toJson(QFileInfo(path).absolutePath()));
+    j["autosave_of"] = project_.projectFile().toStdString();
+    const std::string text = j.dump(2) + "\n";
+    ft::writeFileAtomic(path.toStdString(), [&](std::ostream& os) { os << text; });
+  } catch (const std::exception& e) {
+    statusBar()->showMessage(tr("Autosave failed: %1").arg(QString::fromStdString(e.what())), 6000);
+    return false;
+  }
+  return true;
+}
+
+bool MainWindow::recoverAutosave(const QString& path) {
+  try {
+    std::ifstream in(path.toStdString(), std::ios::binary);
+    if (!in) throw ft::InputError(path.toStdString(), "cannot open the file");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    const QString of = j.is_object() ? QString::fromStdString(j.value("autosave_of", "")) : QString();
+    project_.fromJson(text, path, QFileInfo(path).absolutePath());
+    project_.setProjectFile(of);
+    project_.setModified(true);
+  } catch (const std::exception& e) {
+    showError(tr("Cannot recover the autosave"), QString::fromStdString(e.what()));
+    return false;
+  }
+  updateTitle();
+  statusBar()->showMessage(tr("Recovered unsaved work from %1").arg(path), 6000);
+  return true;
+}
+
+void MainWindow::checkForRecovery() {
+  const QString a = autosavePath();
+  if (!QFileInfo::exists(a)) return;
+  const QString p = project_.projectFile();
+  if (!p.isEmpty() && QFileInfo(p).lastModified() >= QFileInfo(a).lastModified()) return;
+  if (prompts_ && QMessageBox::question(this, tr("Recover unsaved work?"),
+                                        tr("An autosave newer than the project was found:\n%1\nRecover it?").arg(a)) !=
+                      QMessageBox::Yes)
+    return;
+  recoverAutosave(a);
+}
+
+}  // namespace ftgui

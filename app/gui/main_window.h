@@ -1,0 +1,166 @@
+// The main window: the two views side by side, the landmark, pose and
+// settings panels, the timeline, menus, the setup worker and autosave.
+// Public methods double as the API the GUI tests drive.
+#pragma once
+#include "mesh_view.h"
+#include "project.h"
+
+#include <QFutureWatcher>
+#include <QMainWindow>
+#include <QTimer>
+#include <atomic>
+#include <memory>
+
+class QAction;
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QListWidget;
+class QMenu;
+class QProgressBar;
+class QPushButton;
+class QSlider;
+class QSpinBox;
+
+namespace ftgui {
+
+class LandmarkPanel;
+class TimelineWidget;
+
+struct SetupResult {
+  std::shared_ptr<const ft::TransferSetup> setup;
+  std::vector<ft::Points> poses;
+  QString error;
+  bool cancelled = false;
+};
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+public:
+  explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  Project* project() { return &project_; }
+  MeshView* view(Model m) { return views_[int(m)]; }
+  LandmarkPanel* landmarkPanel() { return landmarks_; }
+  TimelineWidget* timelineWidget() { return timeline_; }
+
+  /// When false, questions take their default (discard, recover, overwrite)
+  /// and errors go to stderr instead of dialogs: for tests and scripts.
+  void setPromptsEnabled(bool on) { prompts_ = on; }
+
+  // === Files (false and a dialog naming the file on error)
+  bool openBase(const QString& mesh, const QString& shapesDir);
+  bool openTarget(const QString& mesh);
+  bool openProject(const QString& file);
+  bool saveProject(const QString& file);
+  bool importLandmarks(Model m, const QString& file);
+
+  // === Setup
+  void startSetup();
+  void cancelSetup();
+  bool setupRunning() const;
+  /// Starts the setup and waits for it in a local event loop.
+  bool computeSetupBlocking();
+
+  // === Preview and timeline
+  void selectPose(int index);
+  void setPoseWeight(double w);
+  void addClip(const QString& pose, double start, double end);
+  void setTime(double t);
+  void setPlaying(bool on);
+  bool isPlaying() const { return playTimer_.isActive(); }
+
+  // === Views
+  void setShowRegions(bool on);
+  void setCamerasLinked(bool on);
+  /// Both views side by side as one image (vtkWindowToImageFilter).
+  QImage renderViews();
+
+  // === Autosave and recovery
+  QString autosavePath() const;
+  bool autosaveNow();
+  /// Loads an autosave; the project keeps its file name and stays modified.
+  bool recoverAutosave(const QString& path);
+  /// On start: offers to recover an autosave newer than the project.
+  void checkForRecovery();
+
+signals:
+  void setupFinished(bool ok);
+
+protected:
+  void closeEvent(QCloseEvent* e) override;
+
+private:
+  void buildMenus();
+  void buildPanels();
+  QWidget* buildSettingsPanel();
+  QWidget* buildTimelinePanel();
+  void showError(const QString& title, const QString& text);
+  bool maybeSave();
+  void addRecent(const QString& file);
+  void rebuildRecentMenu();
+  void updateTitle();
+  void onBaseChanged();
+  void onTargetChanged();
+  void onSetupChanged();
+  void onSetupFinished();
+  void refreshGlyphs(Model m);
+  void refreshRegions();
+  void updatePreview();
+  void renderBoth();
+  void syncCamera(int from);
+  void readSettingsWidgets();
+  void writeSettingsWidgets();
+  void updateInspector();
+  void editSelectedClip(const std::function<void(ft::Clip&)>& edit, const QString& text);
+  void tick();
+
+  Project project_;
+  MeshView* views_[2] = {nullptr, nullptr};
+  LandmarkPanel* landmarks_ = nullptr;
+  TimelineWidget* timeline_ = nullptr;
+  QListWidget* poses_ = nullptr;
+  QSlider* poseWeight_ = nullptr;
+  QLabel* poseWeightLabel_ = nullptr;
+
+  QComboBox* method_ = nullptr;
+  QDoubleSpinBox *radius_ = nullptr, *a_ = nullptr, *b_ = nullptr, *p_ = nullptr;
+  QSpinBox* smooth_ = nullptr;
+  QCheckBox* eyelid_ = nullptr;
+  QComboBox* geodesic_ = nullptr;
+  QPushButton* apply_ = nullptr;
+  QPushButton* cancel_ = nullptr;
+  QProgressBar* progress_ = nullptr;
+
+  QLabel* clipPose_ = nullptr;
+  QDoubleSpinBox *clipStart_ = nullptr, *clipEnd_ = nullptr, *clipWeight_ = nullptr;
+  QDoubleSpinBox *clipEaseIn_ = nullptr, *clipEaseOut_ = nullptr;
+  QDoubleSpinBox* fps_ = nullptr;
+  QCheckBox* loop_ = nullptr;
+  QPushButton* play_ = nullptr;
+  QLabel* timeLabel_ = nullptr;
+
+  QAction* linkAction_ = nullptr;
+  QAction* regionsAction_ = nullptr;
+  QAction* pickAction_ = nullptr;
+  QMenu* recentMenu_ = nullptr;
+
+  std::vector<ft::Points> baseDisplacements_;
+  enum class Preview { Neutral, Pose, Time } preview_ = Preview::Neutral;
+  int pose_ = -1;
+  double poseWeightValue_ = 1;
+  bool prompts_ = true;
+  bool syncing_ = false;
+  bool updatingInspector_ = false;
+
+  QTimer playTimer_, autosaveTimer_, autosaveDebounce_, progressPoll_;
+  QFutureWatcher<SetupResult> watcher_;
+  std::shared_ptr<std::atomic<bool>> cancelFlag_;
+  std::shared_ptr<std::atomic<int>> progressValue_;
+  std::shared_ptr<const ft::BaseModel> setupBase_;
+  std::shared_ptr<const ft::Mesh> setupTarget_;
+};
+
+}  // namespace ftgui

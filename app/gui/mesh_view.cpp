@@ -1,0 +1,335 @@
+#include "mesh_view.h"
+
+#include <QMouseEvent>
+#include <vtkActor.h>
+#include <vtkBillboardTextActor3D.h>
+#include <vtkCallbackCommand.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkCellPicker.h>
+#include <vtkDoubleArray.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageData.h>
+#include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
+#include <vtkSphereSource.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkWindowToImageFilter.h>
+
+namespace ftgui {
+
+QColor regionColor(int label) {
+  // Hand-picked so neighbouring regions (brows, lids, cheeks, lips) differ.
+  static const QColor kColors[ft::kLandmarkCount] = {
+      QColor(230, 25, 75),   QColor(60, 180, 75),  QColor(255, 225, 25), QColor(0, 130, 200),
+      QColor(245, 130, 48),  QColor(145, 30, 180), QColor(70, 240, 240), QColor(240, 50, 230),
+      QColor(210, 245, 60),  QColor(250, 190, 212), QColor(0, 128, 128), QColor(170, 110, 40),
+      QColor(128, 0, 0),     QColor(0, 0, 128)};
+  if (label < 0) return QColor(120, 120, 120);
+  return kColors[label % ft::kLandmarkCount];
+}
+
+MeshView::MeshView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
+  points_.fill(-1);
+  auto window = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
+  setRenderWindow(window);
+  renderer_ = vtkSmartPointer<vtkRenderer>::New();
+  renderer_->GradientBackgroundOn();
+  renderer_->SetBackground(0.16, 0.17, 0.20);
+  renderer_->SetBackground2(0.36, 0.38, 0.43);
+  window->AddRenderer(renderer_);
+
+  auto style = vtkSmartPointer<vtkInteractorStyleTrackballCamera>::New();
+  window->GetInteractor()->SetInteractorStyle(style);
+  auto cb = vtkSmartPointer<vtkCallbackCommand>::New();
+  cb->SetClientData(this);
+  cb->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
+    emit static_cast<MeshView*>(self)->cameraMoved();
+  });
+  style->AddObserver(vtkCommand::InteractionEvent, cb);
+  style->AddObserver(vtkCommand::EndInteractionEvent, cb);
+
+  poly_ = vtkSmartPointer<vtkPolyData>::New();
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->SetInputData(poly_);
+  mapper->ScalarVisibilityOff();
+  mapper->SetColorModeToDirectScalars();
+  mapper->SetScalarModeToUsePointData();
+  surface_ = vtkSmartPointer<vtkActor>::New();
+  surface_->SetMapper(mapper);
+  auto* prop = surface_->GetProperty();
+  prop->SetColor(0.86, 0.78, 0.72);
+  prop->SetSpecular(0.15);
+  prop->SetSpecularPower(20);
+  prop->SetEdgeColor(0.25, 0.25, 0.3);
+  surface_->VisibilityOff();
+  renderer_->AddActor(surface_);
+
+  picker_ = vtkSmartPointer<vtkCellPicker>::New();
+  picker_->SetTolerance(0.0005);
+  picker_->PickFromListOn();
+  picker_->AddPickList(surface_);
+
+  title_ = vtkSmartPointer<vtkTextActor>::New();
+  title_->GetTextProperty()->SetFontSize(16);
+  title_->GetTextProperty()->SetColor(0.95, 0.95, 0.95);
+  title_->SetPosition(10, 10);
+  renderer_->AddActor2D(title_);
+
+  for (int p = 0; p < kPointCount; ++p) {
+    auto s = vtkSmartPointer<vtkSphereSource>::New();
+    s->SetThetaResolution(16);
+    s->SetPhiResolution(12);
+    auto m = vtkSmartPointer<vtkPolyDataMapper>::New();
+    m->SetInputConnection(s->GetOutputPort());
+    auto a = vtkSmartPointer<vtkActor>::New();
+    a->SetMapper(m);
+    a->PickableOff();
+    a->VisibilityOff();
+    renderer_->AddActor(a);
+    auto t = vtkSmartPointer<vtkBillboardTextActor3D>::New();
+    t->SetInput(pointLabel(p).toUtf8().constData());
+    t->GetTextProperty()->SetFontSize(15);
+    t->GetTextProperty()->BoldOn();
+    t->GetTextProperty()->SetColor(1, 1, 1);
+    t->GetTextProperty()->SetBackgroundColor(0.1, 0.1, 0.1);
+    t->GetTextProperty()->SetBackgroundOpacity(0.6);
+    t->SetDisplayOffset(7, 5);
+    t->PickableOff();
+    t->VisibilityOff();
+    renderer_->AddActor(t);
+    spheres_.push_back(s);
+    glyphs_.push_back(a);
+    labels_.push_back(t);
+  }
+}
+
+MeshView::~MeshView() = default;
+
+vtkRenderer* MeshView::renderer() const { return renderer_; }
+
+void MeshView::setMesh(const ft::Mesh* mesh) {
+  mesh_ = mesh;
+  points_.fill(-1);
+  if (!mesh) {
+    poly_->Initialize();
+    positions_.clear();
+    surface_->VisibilityOff();
+    updateGlyphs();
+    render();
+    return;
+  }
+  tris_ = ft::triangulate(*mesh);
+  // Triangles rather than the user's polygons: VTK shades non-planar quads
+  // badly, and the picker's cell maps back to a polygon either way.
+  auto cells = vtkSmartPointer<vtkCellArray>::New();
+  cellPolygon_.clear();
+  for (size_t i = 0; i < tris_.tris.size(); ++i) {
+    const auto& t = tris_.tris[i];
+    const vtkIdType ids[3] = {t[0], t[1], t[2]};
+    cells->InsertNextCell(3, ids);
+    cellPolygon_.push_back(tris_.polygonOf[i]);
+  }
+  poly_->Initialize();
+  poly_->SetPolys(cells);
+  positions_.clear();
+  setPositions(mesh->positions);
+  ft::Vec3 lo = mesh->positions.empty() ? ft::Vec3::Zero() : mesh->positions[0], hi = lo;
+  for (const auto& p : mesh->positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  center_ = 0.5 * (lo + hi);
+  size_ = std::max((hi - lo).norm(), 1e-9);
+  for (auto& s : spheres_) s->SetRadius(size_ * 0.006);
+  surface_->VisibilityOn();
+  setPreset(Preset::Front);
+}
+
+void MeshView::setPositions(const ft::Points& positions) {
+  if (!mesh_ || positions.size() != mesh_->vertexCount()) return;
+  positions_ = positions;
+  auto pts = vtkSmartPointer<vtkPoints>::New();
+  pts->SetDataTypeToDouble();
+  pts->SetNumberOfPoints(vtkIdType(positions.size()));
+  for (size_t i = 0; i < positions.size(); ++i)
+    pts->SetPoint(vtkIdType(i), positions[i].data());
+  poly_->SetPoints(pts);
+  updateNormals();
+  poly_->Modified();
+  updateGlyphs();
+}
+
+void MeshView::updateNormals() {
+  const ft::Points n = ft::vertexNormals(positions_, tris_.tris);
+  auto arr = vtkSmartPointer<vtkDoubleArray>::New();
+  arr->SetNumberOfComponents(3);
+  arr->SetNumberOfTuples(vtkIdType(n.size()));
+  for (size_t i = 0; i < n.size(); ++i) arr->SetTuple(vtkIdType(i), n[i].data());
+  poly_->GetPointData()->SetNormals(arr);
+}
+
+void MeshView::setPoints(const PointArray& points, int current) {
+  points_ = points;
+  current_ = current;
+  updateGlyphs();
+}
+
+void MeshView::updateGlyphs() {
+  const ft::Points normals = positions_.empty() ? ft::Points{} : ft::vertexNormals(positions_, tris_.tris);
+  for (int p = 0; p < kPointCount; ++p) {
+    const int v = points_[p];
+    const bool on = mesh_ && v >= 0 && size_t(v) < positions_.size();
+    glyphs_[p]->SetVisibility(on);
+    labels_[p]->SetVisibility(on);
+    if (!on) continue;
+    const ft::Vec3& x = positions_[v];
+    spheres_[p]->SetCenter(x.data());
+    // Scale points blue, landmarks red, the one being placed yellow and larger.
+    auto* prop = glyphs_[p]->GetProperty();
+    if (p == current_) prop->SetColor(1.0, 0.85, 0.1);
+    else if (p < 2) prop->SetColor(0.2, 0.5, 1.0);
+    else prop->SetColor(0.95, 0.15, 0.15);
+    spheres_[p]->SetRadius(size_ * (p == current_ ? 0.009 : 0.006));
+    // The label sits just off the surface so the face does not hide it.
+    ft::Vec3 at = x + normals[v].normalized() * size_ * 0.01;
+    labels_[p]->SetPosition(at.data());
+  }
+}
+
+void MeshView::setRegions(const std::vector<int>& labels) {
+  auto* mapper = surface_->GetMapper();
+  if (!mesh_ || labels.size() != mesh_->vertexCount()) {
+    poly_->GetPointData()->SetScalars(nullptr);
+    mapper->ScalarVisibilityOff();
+    return;
+  }
+  auto colors = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  colors->SetName("regions");
+  colors->SetNumberOfComponents(3);
+  colors->SetNumberOfTuples(vtkIdType(labels.size()));
+  for (size_t i = 0; i < labels.size(); ++i) {
+    const QColor c = regionColor(labels[i]);
+    const unsigned char rgb[3] = {uchar(c.red()), uchar(c.green()), uchar(c.blue())};
+    colors->SetTypedTuple(vtkIdType(i), rgb);
+  }
+  poly_->GetPointData()->SetScalars(colors);
+  mapper->ScalarVisibilityOn();
+}
+
+void MeshView::setDisplay(Display d) {
+  auto* prop = surface_->GetProperty();
+  if (d == Display::Wireframe) {
+    prop->SetRepresentationToWireframe();
+    prop->EdgeVisibilityOff();
+  } else {
+    prop->SetRepresentationToSurface();
+    prop->SetEdgeVisibility(d == Display::ShadedEdges);
+  }
+}
+
+void MeshView::setPreset(Preset p) {
+  vtkCamera* cam = renderer_->GetActiveCamera();
+  // Faces are modelled looking down +z with +y up (ICT, glTF convention).
+  ft::Vec3 dir = ft::Vec3::UnitZ(), up = ft::Vec3::UnitY();
+  if (p == Preset::Side) dir = -ft::Vec3::UnitX();  // the subject's right profile
+  if (p == Preset::Top) dir = ft::Vec3::UnitY(), up = -ft::Vec3::UnitZ();
+  cam->SetFocalPoint(center_.data());
+  const ft::Vec3 pos = center_ + dir * size_ * 2.0;
+  cam->SetPosition(pos.data());
+  cam->SetViewUp(up.data());
+  cam->SetViewAngle(30);
+  frameAll();
+}
+
+void MeshView::frameAll() {
+  if (mesh_) renderer_->ResetCamera();
+  renderer_->ResetCameraClippingRange();
+  emit cameraMoved();
+}
+
+void MeshView::setTitle(const QString& title) { title_->SetInput(title.toUtf8().constData()); }
+
+void MeshView::render() {
+  if (renderWindow()) renderWindow()->Render();
+}
+
+void MeshView::followCamera(const MeshView& other) {
+  vtkCamera* src = other.renderer_->GetActiveCamera();
+  vtkCamera* dst = renderer_->GetActiveCamera();
+  const double s = size_ / other.size_;
+  ft::Vec3 f, p;
+  src->GetFocalPoint(f.data());
+  src->GetPosition(p.data());
+  const ft::Vec3 nf = center_ + (f - other.center_) * s, np = center_ + (p - other.center_) * s;
+  dst->SetFocalPoint(nf.data());
+  dst->SetPosition(np.data());
+  dst->SetViewUp(src->GetViewUp());
+  dst->SetViewAngle(src->GetViewAngle());
+  renderer_->ResetCameraClippingRange();
+}
+
+int MeshView::pickVertex(const QPoint& pos) {
+  if (!mesh_) return -1;
+  const double dpr = devicePixelRatioF();
+  const double x = pos.x() * dpr, y = (height() - 1 - pos.y()) * dpr;
+  if (!picker_->Pick(x, y, 0, renderer_)) return -1;
+  const vtkIdType cell = picker_->GetCellId();
+  if (cell < 0 || size_t(cell) >= cellPolygon_.size()) return -1;
+  ft::Vec3 hit;
+  picker_->GetPickPosition(hit.data());
+  // METHOD.md §1: landmarks are vertices, so take the picked polygon's
+  // corner nearest to the hit point.
+  const int poly = cellPolygon_[size_t(cell)];
+  int best = -1;
+  double bestD = 0;
+  for (int c = mesh_->polyStart[poly]; c < mesh_->polyStart[poly + 1]; ++c) {
+    const int v = mesh_->polyVerts[c];
+    const double d = (positions_[v] - hit).squaredNorm();
+    if (best < 0 || d < bestD) best = v, bestD = d;
+  }
+  return best;
+}
+
+QImage MeshView::renderImage() {
+  render();
+  auto w2i = vtkSmartPointer<vtkWindowToImageFilter>::New();
+  w2i->SetInput(renderWindow());
+  w2i->SetInputBufferTypeToRGB();
+  w2i->ReadFrontBufferOff();
+  w2i->ShouldRerenderOn();
+  w2i->Update();
+  vtkImageData* img = w2i->GetOutput();
+  int dims[3];
+  img->GetDimensions(dims);
+  QImage out(dims[0], dims[1], QImage::Format_RGB888);
+  const auto* src = static_cast<const unsigned char*>(img->GetScalarPointer());
+  // VTK rows go bottom-up.
+  for (int y = 0; y < dims[1]; ++y)
+    memcpy(out.scanLine(dims[1] - 1 - y), src + size_t(y) * dims[0] * 3, size_t(dims[0]) * 3);
+  return out;
+}
+
+void MeshView::mousePressEvent(QMouseEvent* e) {
+  if (e->button() == Qt::LeftButton) {
+    pressPos_ = e->pos();
+    pressed_ = true;
+  }
+  QVTKOpenGLNativeWidget::mousePressEvent(e);
+}
+
+void MeshView::mouseReleaseEvent(QMouseEvent* e) {
+  QVTKOpenGLNativeWidget::mouseReleaseEvent(e);
+  if (e->button() != Qt::LeftButton || !pressed_) return;
+  pressed_ = false;
+  if ((e->pos() - pressPos_).manhattanLength() > 3) return;  // a drag turned the camera
+  const int v = pickVertex(e->pos());
+  if (v >= 0) emit vertexPicked(v);
+}
+
+}  // namespace ftgui

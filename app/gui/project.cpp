@@ -1,0 +1,336 @@
+#include "project.h"
+
+#include "facetransfer/error.h"
+#include "facetransfer/io.h"
+
+#include <QDir>
+#include <QFileInfo>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace ftgui {
+
+using nlohmann::json;
+
+namespace {
+const char* const kFormat = "facetransfer-project/1";
+
+// One line per point, in the words of METHOD.md §1; right/left are the subject's.
+const char* const kHints[kPointCount] = {
+    "Scale point: middle of the forehead, at about eyebrow height",
+    "Scale point: lowest point of the chin",
+    "Outer end of the subject's right eyebrow (viewer's left)",
+    "Inner end of the subject's right eyebrow, next to the nose bridge",
+    "Outer end of the subject's left eyebrow (viewer's right)",
+    "Inner end of the subject's left eyebrow, next to the nose bridge",
+    "Middle of the subject's right upper eyelid",
+    "Middle of the subject's right lower eyelid",
+    "Middle of the subject's left upper eyelid",
+    "Middle of the subject's left lower eyelid",
+    "Subject's right cheek, below the eye, beside the nostril",
+    "Subject's left cheek, below the eye, beside the nostril",
+    "Tip of the nose",
+    "Middle of the upper lip edge",
+    "Middle of the lower lip edge",
+    "Front of the chin, below the lower lip",
+};
+
+QString readText(const QString& path) {
+  std::ifstream in(path.toStdString(), std::ios::binary);
+  if (!in) throw ft::InputError(path.toStdString(), "cannot open the file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return QString::fromStdString(ss.str());
+}
+
+QString relativeOrEmpty(const QDir& dir, const QString& path) {
+  return path.isEmpty() ? QString() : dir.relativeFilePath(path);
+}
+
+QString resolve(const QString& baseDir, const std::string& p) {
+  if (p.empty()) return {};
+  QString q = QString::fromStdString(p);
+  return QFileInfo(q).isAbsolute() ? QDir::cleanPath(q) : QDir::cleanPath(QDir(baseDir).filePath(q));
+}
+}  // namespace
+
+QString pointName(int p) {
+  if (p == 0) return QStringLiteral("forehead");
+  if (p == 1) return QStringLiteral("chin (scale)");
+  return QString::fromLatin1(ft::kLandmarkNames[p - 2]);
+}
+
+QString pointLabel(int p) {
+  if (p == 0) return QStringLiteral("F");
+  if (p == 1) return QStringLiteral("C");
+  return QString::number(p - 1);
+}
+
+QString pointHint(int p) { return QString::fromLatin1(kHints[p]); }
+
+PointArray toPoints(const ft::Landmarks& l) {
+  PointArray p;
+  p[0] = l.forehead;
+  p[1] = l.chin;
+  for (int i = 0; i < ft::kLandmarkCount; ++i) p[2 + i] = l.vertex[i];
+  return p;
+}
+
+ft::Landmarks fromPoints(const PointArray& p, const std::string& meshName) {
+  ft::Landmarks l;
+  l.mesh = meshName;
+  l.forehead = p[0];
+  l.chin = p[1];
+  for (int i = 0; i < ft::kLandmarkCount; ++i) l.vertex[i] = p[2 + i];
+  return l;
+}
+
+QStringList landmarkWarnings(const PointArray& pts, const ft::Points& pos) {
+  QStringList out;
+  const int n = int(pos.size());
+  auto valid = [&](int p) { return pts[p] >= 0 && pts[p] < n; };
+  // A scale point may share a vertex with a landmark (the chin often does);
+  // two landmarks, or the two scale points, may not.
+  for (int a = 0; a < kPointCount; ++a)
+    for (int b = a + 1; b < kPointCount; ++b)
+      if (valid(a) && valid(b) && pts[a] == pts[b] && !(a < 2 && b >= 2))
+        out << QObject::tr("%1 and %2 are on the same vertex %3")
+                   .arg(pointName(a), pointName(b)).arg(pts[a]);
+
+  // Right/left pairs (point indices): eyebrows, eyelids, cheeks.
+  const int pairs[][2] = {{2, 4}, {3, 5}, {6, 8}, {7, 9}, {10, 11}};
+  const int midline[] = {0, 1, 12, 13, 14, 15};
+  ft::Vec3 mid = ft::Vec3::Zero();
+  int midCount = 0;
+  for (int p : midline)
+    if (valid(p)) mid += pos[pts[p]], ++midCount;
+  if (midCount == 0) return out;
+  mid /= midCount;
+  for (const auto& pr : pairs) {
+    // The subject's left direction from the *other* pairs, so one swapped
+    // pair cannot hide itself; +x when there is nothing else to go by.
+    ft::Vec3 axis = ft::Vec3::Zero();
+    for (const auto& o : pairs)
+      if (&o != &pr && valid(o[0]) && valid(o[1])) axis += pos[pts[o[1]]] - pos[pts[o[0]]];
+    if (axis.norm() < 1e-12) axis = ft::Vec3::UnitX();
+    for (int side = 0; side < 2; ++side) {
+      const int p = pr[side];
+      if (!valid(p)) continue;
+      const double s = (pos[pts[p]] - mid).dot(axis);
+      if ((side == 0 && s > 0) || (side == 1 && s < 0))
+        out << QObject::tr("%1 lies on the subject's %2 side of the midline")
+                   .arg(pointName(p), side == 0 ? QObject::tr("left") : QObject::tr("right"));
+    }
+  }
+  return out;
+}
+
+Project::Project(QObject* parent) : QObject(parent) {
+  points_[0].fill(-1);
+  points_[1].fill(-1);
+  connect(&undo_, &QUndoStack::indexChanged, this, [this] { setModified(true); });
+}
+
+const ft::Mesh* Project::mesh(Model m) const {
+  if (m == Model::Base) return base_ ? &base_->neutral : nullptr;
+  return target_.get();
+}
+
+std::vector<std::string> Project::poseNames() const {
+  std::vector<std::string> names;
+  if (base_)
+    for (const auto& p : base_->poses) names.push_back(p.name);
+  return names;
+}
+
+void Project::loadBase(const QString& path, const QString& shapesDir) {
+  auto b = std::make_shared<ft::BaseModel>(ft::loadBase(path.toStdString(), shapesDir.toStdString()));
+  base_ = std::move(b);
+  basePath_ = QFileInfo(path).absoluteFilePath();
+  shapesDir_ = shapesDir.isEmpty() ? QString() : QFileInfo(shapesDir).absoluteFilePath();
+  points_[0].fill(-1);
+  setup_.reset();
+  transferred_.clear();
+  emit baseChanged();
+  emit landmarksChanged(Model::Base);
+  emit setupChanged();
+  markEdited();
+}
+
+void Project::loadTarget(const QString& path) {
+  target_ = std::make_shared<ft::Mesh>(ft::readMesh(path.toStdString()));
+  targetPath_ = QFileInfo(path).absoluteFilePath();
+  points_[1].fill(-1);
+  setup_.reset();
+  transferred_.clear();
+  emit targetChanged();
+  emit landmarksChanged(Model::Target);
+  emit setupChanged();
+  markEdited();
+}
+
+void Project::setPoint(Model m, int p, int vertex) {
+  if (points_[int(m)][p] == vertex) return;
+  points_[int(m)][p] = vertex;
+  emit landmarksChanged(m);
+  markEdited();
+}
+
+void Project::setPoints(Model m, const PointArray& pts) {
+  points_[int(m)] = pts;
+  emit landmarksChanged(m);
+  markEdited();
+}
+
+ft::Landmarks Project::landmarks(Model m) const {
+  const ft::Mesh* me = mesh(m);
+  return fromPoints(points_[int(m)], me ? QFileInfo(QString::fromStdString(me->name)).fileName().toStdString() : "");
+}
+
+bool Project::landmarksComplete(Model m) const {
+  for (int v : points_[int(m)])
+    if (v < 0) return false;
+  return mesh(m) != nullptr;
+}
+
+void Project::setSettings(const ft::Settings& s) {
+  settings_ = s;
+  emit settingsChanged();
+  markEdited();
+}
+
+void Project::setTimeline(const ft::Timeline& t) {
+  timeline_ = t;
+  emit timelineChanged();
+  markEdited();
+}
+
+void Project::setSetup(std::shared_ptr<const ft::TransferSetup> s, std::vector<ft::Points> poses) {
+  setup_ = std::move(s);
+  transferred_ = std::move(poses);
+  emit setupChanged();
+}
+
+void Project::setModified(bool m) {
+  if (modified_ == m) return;
+  modified_ = m;
+  emit modifiedChanged(m);
+}
+
+void Project::markEdited() {
+  setModified(true);
+  emit edited();
+}
+
+void Project::clear() {
+  projectFile_.clear();
+  basePath_.clear();
+  shapesDir_.clear();
+  targetPath_.clear();
+  base_.reset();
+  target_.reset();
+  points_[0].fill(-1);
+  points_[1].fill(-1);
+  settings_ = ft::Settings{};
+  timeline_ = ft::Timeline{};
+  setup_.reset();
+  transferred_.clear();
+  undo_.clear();
+  emit baseChanged();
+  emit targetChanged();
+  emit landmarksChanged(Model::Base);
+  emit landmarksChanged(Model::Target);
+  emit settingsChanged();
+  emit timelineChanged();
+  emit setupChanged();
+  setModified(false);
+}
+
+std::string Project::toJson(const QString& relativeTo) const {
+  const QDir dir(relativeTo);
+  json j;
+  j["format"] = kFormat;
+  j["base"] = {{"mesh", relativeOrEmpty(dir, basePath_).toStdString()},
+               {"shapes", relativeOrEmpty(dir, shapesDir_).toStdString()}};
+  j["target"] = {{"mesh", relativeOrEmpty(dir, targetPath_).toStdString()}};
+  // Embedded in the core's own formats so a project's parts can be cut out
+  // and used with the CLI as they are.
+  if (base_) j["base"]["landmarks"] = json::parse(ft::landmarksToJson(landmarks(Model::Base)));
+  if (target_) j["target"]["landmarks"] = json::parse(ft::landmarksToJson(landmarks(Model::Target)));
+  const auto& s = settings_;
+  j["settings"] = {{"method", ft::toString(s.method)},
+                   {"radius", s.cluster.radius},
+                   {"a", s.cluster.a},
+                   {"b", s.cluster.b},
+                   {"p", s.cluster.p},
+                   {"match", ft::toString(s.match)},
+                   {"geodesic", ft::toString(s.geodesic)},
+                   {"eyelid_correction", s.eyelidCorrection},
+                   {"smooth_depth", s.smoothDepth}};
+  j["timeline"] = json::parse(ft::timelineToJson(timeline_));
+  return j.dump(2) + "\n";
+}
+
+void Project::fromJson(const std::string& text, const QString& file, const QString& baseDir) {
+  const std::string f = file.toStdString();
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const std::exception& e) {
+    throw ft::InputError(f, std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object() || j.value("format", "") != kFormat)
+    throw ft::InputError(f, std::string("not a ") + kFormat + " file");
+  try {
+    clear();
+    const auto& jb = j.at("base");
+    const QString basePath = resolve(baseDir, jb.value("mesh", ""));
+    const QString shapes = resolve(baseDir, jb.value("shapes", ""));
+    if (!basePath.isEmpty()) loadBase(basePath, shapes);
+    const auto& jt = j.at("target");
+    const QString targetPath = resolve(baseDir, jt.value("mesh", ""));
+    if (!targetPath.isEmpty()) loadTarget(targetPath);
+    if (base_ && jb.contains("landmarks"))
+      setPoints(Model::Base, toPoints(ft::parseLandmarks(jb["landmarks"].dump(), f, base_->neutral)));
+    if (target_ && jt.contains("landmarks"))
+      setPoints(Model::Target, toPoints(ft::parseLandmarks(jt["landmarks"].dump(), f, *target_)));
+    if (j.contains("settings")) {
+      const auto& js = j["settings"];
+      ft::Settings s;
+      s.method = ft::methodFromString(js.value("method", "vertex"));
+      s.cluster.radius = js.value("radius", s.cluster.radius);
+      s.cluster.a = js.value("a", s.cluster.a);
+      s.cluster.b = js.value("b", s.cluster.b);
+      s.cluster.p = js.value("p", s.cluster.p);
+      s.match = ft::matchModeFromString(js.value("match", std::string(ft::toString(s.match))));
+      s.geodesic = ft::geodesicAlgorithmFromString(js.value("geodesic", std::string(ft::toString(s.geodesic))));
+      s.eyelidCorrection = js.value("eyelid_correction", true);
+      s.smoothDepth = js.value("smooth_depth", 0);
+      setSettings(s);
+    }
+    if (j.contains("timeline")) setTimeline(ft::parseTimeline(j["timeline"].dump(), f));
+  } catch (const ft::InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ft::InputError(f, e.what());
+  }
+  undo_.clear();
+}
+
+void Project::open(const QString& projectFile) {
+  const QString abs = QFileInfo(projectFile).absoluteFilePath();
+  fromJson(readText(abs).toStdString(), abs, QFileInfo(abs).absolutePath());
+  projectFile_ = abs;
+  setModified(false);
+}
+
+void Project::save(const QString& projectFile) {
+  const QString abs = QFileInfo(projectFile).absoluteFilePath();
+  const std::string text = toJson(QFileInfo(abs).absolutePath());
+  ft::writeFileAtomic(abs.toStdString(), [&](std::ostream& os) { os << text; });
+  projectFile_ = abs;
+  setModified(false);
+}
+
+}  // namespace ftgui

@@ -1,0 +1,118 @@
+// The document of the app: which files make up the base and the target, the
+// landmarks of both, the transfer settings and the timeline, and the setup
+// computed from them. Views and panels read it and listen to its signals;
+// every user edit goes through a command on its undo stack (commands.h).
+#pragma once
+#include "facetransfer/base_model.h"
+#include "facetransfer/landmarks.h"
+#include "facetransfer/mesh.h"
+#include "facetransfer/timeline.h"
+#include "facetransfer/transfer.h"
+
+#include <QObject>
+#include <QString>
+#include <QUndoStack>
+#include <array>
+#include <memory>
+#include <vector>
+
+namespace ftgui {
+
+enum class Model { Base = 0, Target = 1 };
+
+/// The 16 points of METHOD.md §1 as the app numbers them: 0 forehead and
+/// 1 chin (the scale points), then 2..15 for landmarks 1..14.
+constexpr int kPointCount = 2 + ft::kLandmarkCount;
+QString pointName(int p);   ///< "forehead", "outer_right_eyebrow", ...
+QString pointLabel(int p);  ///< "F", "C", "1".."14" (the glyph label)
+QString pointHint(int p);   ///< one line telling where to click
+
+using PointArray = std::array<int, kPointCount>;
+PointArray toPoints(const ft::Landmarks& l);
+ft::Landmarks fromPoints(const PointArray& p, const std::string& meshName = "");
+
+/// Problems worth a warning before the setup is computed: a right-side
+/// landmark on the left of the midline (or the reverse), two on one vertex.
+QStringList landmarkWarnings(const PointArray& points, const ft::Points& positions);
+
+class Project : public QObject {
+  Q_OBJECT
+public:
+  explicit Project(QObject* parent = nullptr);
+
+  // === Files (the loaders throw ft::InputError naming the file)
+  void loadBase(const QString& path, const QString& shapesDir);
+  void loadTarget(const QString& path);
+  /// Reads a `facetransfer-project/1` file and the meshes it names.
+  void open(const QString& projectFile);
+  /// Writes the project atomically; paths relative to the project's folder.
+  void save(const QString& projectFile);
+  /// The project as JSON with paths relative to `relativeTo` (a folder).
+  std::string toJson(const QString& relativeTo) const;
+  /// Replaces the document with the JSON; relative paths resolve against `baseDir`.
+  void fromJson(const std::string& text, const QString& file, const QString& baseDir);
+  void clear();
+
+  const QString& projectFile() const { return projectFile_; }
+  void setProjectFile(const QString& f) { projectFile_ = f; }
+  const QString& basePath() const { return basePath_; }
+  const QString& shapesDir() const { return shapesDir_; }
+  const QString& targetPath() const { return targetPath_; }
+
+  // === Models
+  const ft::BaseModel* base() const { return base_.get(); }
+  const ft::Mesh* target() const { return target_.get(); }
+  std::shared_ptr<const ft::BaseModel> baseShared() const { return base_; }
+  std::shared_ptr<const ft::Mesh> targetShared() const { return target_; }
+  const ft::Mesh* mesh(Model m) const;
+  std::vector<std::string> poseNames() const;
+
+  // === Landmarks (use SetPointCommand for user edits)
+  const PointArray& points(Model m) const { return points_[int(m)]; }
+  void setPoint(Model m, int p, int vertex);
+  void setPoints(Model m, const PointArray& pts);
+  ft::Landmarks landmarks(Model m) const;
+  bool landmarksComplete(Model m) const;
+
+  // === Settings, setup and timeline
+  const ft::Settings& settings() const { return settings_; }
+  void setSettings(const ft::Settings& s);
+  const ft::Timeline& timeline() const { return timeline_; }
+  /// Replaces the timeline (use TimelineCommand for user edits).
+  void setTimeline(const ft::Timeline& t);
+  const ft::TransferSetup* setup() const { return setup_.get(); }
+  /// Target displacements of every base pose (empty until a setup exists).
+  const std::vector<ft::Points>& transferredPoses() const { return transferred_; }
+  void setSetup(std::shared_ptr<const ft::TransferSetup> s, std::vector<ft::Points> poses);
+
+  QUndoStack* undoStack() { return &undo_; }
+  bool isModified() const { return modified_; }
+  void setModified(bool m);
+
+signals:
+  void baseChanged();
+  void targetChanged();
+  void landmarksChanged(ftgui::Model m);
+  void timelineChanged();
+  void settingsChanged();
+  void setupChanged();
+  void modifiedChanged(bool modified);
+  /// Any edit of the document's content (drives the debounced autosave).
+  void edited();
+
+private:
+  void markEdited();
+
+  QString projectFile_, basePath_, shapesDir_, targetPath_;
+  std::shared_ptr<const ft::BaseModel> base_;
+  std::shared_ptr<const ft::Mesh> target_;
+  PointArray points_[2];
+  ft::Settings settings_;
+  ft::Timeline timeline_;
+  std::shared_ptr<const ft::TransferSetup> setup_;
+  std::vector<ft::Points> transferred_;
+  QUndoStack undo_;
+  bool modified_ = false;
+};
+
+}  // namespace ftgui
