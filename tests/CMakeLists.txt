@@ -20,3 +20,9 @@ set_tests_properties(cli_contract PROPERTIES TIMEOUT 300)
 # data/demo is what tools/make_demo writes, byte for byte.
 add_test(NAME demo_data_reproducible
   COMMAND ${CMAKE_SOURCE_DIR}/tools/make_demo/check_reproducible.sh $<TARGET_FILE:make_demo> ${CMAKE_SOURCE_DIR})
+
+# Interchange checked by the real reader: the Khronos glTF-Validator (npm).
+add_test(NAME gltf_validator
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/gltf_validator_test.sh $<TARGET_FILE:facetransfer>
+          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/interop)
+set_tests_properties(gltf_validator PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS interop)

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Every glTF the CLI writes passes the Khronos glTF-Validator with 0 errors
+# and 0 warnings. The validator comes from the npm registry into the build
+# tree; without node/npm the test is skipped with a message (ctest code 77).
+# Usage: gltf_validator_test.sh FACETRANSFER REPO_DIR WORK_DIR
+set -u
+ft=$1; repo=$2; work=$3
+here=$(cd "$(dirname "$0")" && pwd)
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  echo "SKIP: node/npm not installed: glTF-Validator test skipped"; exit 77
+fi
+mkdir -p "$work"
+if [ ! -d "$work/node_modules/gltf-validator" ]; then
+  (cd "$work" && npm install --silent --no-audit --no-fund gltf-validator@2.0.0-dev.3.10 >/dev/null 2>&1) ||
+    { echo "SKIP: could not install gltf-validator from the npm registry"; exit 77; }
+fi
+demo=$repo/data/demo
+out=$work/out; rm -rf "$out"; mkdir -p "$out"
+B=(--base "$demo/base/neutral.obj" --base-shapes "$demo/base/shapes" --base-landmarks "$demo/base/landmarks.json")
+T=(--target "$demo/target/neutral.obj" --target-landmarks "$demo/target/landmarks.json")
+"$ft" -q transfer "${B[@]}" "${T[@]}" --out-dir "$out/poses" --glb "$out/poses.glb" || exit 1
+"$ft" -q transfer "${B[@]}" "${T[@]}" --poses jawOpen --out-dir "$out/one" --glb "$out/poses.gltf" || exit 1
+"$ft" -q sequence "${B[@]}" "${T[@]}" --timeline "$repo/data/demo-timeline.json" --glb "$out/anim.glb" || exit 1
+NODE_PATH="$work/node_modules" node "$here/validate_gltf.js" "$out/poses.glb" "$out/poses.gltf" "$out/anim.glb"
+rc=$?
+[ $rc = 0 ] && echo "3 passed, 0 failed" || echo "0 passed, 3 failed"
+exit $rc
