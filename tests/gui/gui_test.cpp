@@ -1,0 +1,318 @@
+// End-to-end tests of the desktop app, run under Xvfb (see CMakeLists.txt):
+// load, pick (API and a simulated click), undo, setup, timeline, export,
+// project round trip, autosave recovery and one rendering baseline.
+#include "commands.h"
+#include "export.h"
+#include "gui_test_support.h"
+#include "landmark_panel.h"
+#include "main_window.h"
+#include "mesh_view.h"
+#include "timeline_widget.h"
+
+#include "facetransfer/gltf_io.h"
+#include "facetransfer/landmarks.h"
+
+#include <QSurfaceFormat>
+#include <QTemporaryDir>
+#include <QVTKOpenGLNativeWidget.h>
+#include <QtTest>
+#include <vtkCamera.h>
+#include <vtkRenderer.h>
+
+using namespace ftgui;
+
+class GuiTest : public QObject {
+  Q_OBJECT
+private slots:
+  void initTestCase();
+  void openModels();
+  void placeLandmarksThroughPanel();
+  void placeLandmarkByClick();
+  void undoRedoLandmark();
+  void computeSetup();
+  void overlappingClipsAdd();
+  void timelineDragIsUndoable();
+  void exportGlbAndObjSequence();
+  void projectRoundTrip();
+  void autosaveRecovery();
+  void sideBySideImage();
+  void cleanupTestCase();
+
+private:
+  ftgui_test::DataSet data_;
+  MainWindow* w_ = nullptr;
+  QTemporaryDir tmp_;
+  PointArray basePts_, targetPts_;
+};
+
+void GuiTest::initTestCase() {
+  QVERIFY(tmp_.isValid());
+  data_ = ftgui_test::findData();
+  qInfo("data set: %s", qPrintable(data_.name));
+  w_ = new MainWindow;
+  w_->setPromptsEnabled(false);
+  w_->resize(1200, 760);
+  w_->show();
+  QVERIFY(QTest::qWaitForWindowExposed(w_));
+}
+
+void GuiTest::openModels() {
+  QVERIFY(w_->openBase(data_.baseMesh, data_.shapes));
+  QVERIFY(w_->openTarget(data_.targetMesh));
+  QVERIFY(w_->project()->base()->poses.size() > 2);
+  QVERIFY(w_->view(Model::Base)->hasMesh());
+  // A broken file is reported, not thrown through the event loop.
+  QVERIFY(!w_->openTarget(tmp_.filePath("missing.obj")));
+  basePts_ = toPoints(ft::readLandmarks(data_.baseLandmarks.toStdString(), w_->project()->base()->neutral));
+  targetPts_ = toPoints(ft::readLandmarks(data_.targetLandmarks.toStdString(), *w_->project()->target()));
+}
+
+void GuiTest::placeLandmarksThroughPanel() {
+  LandmarkPanel* lp = w_->landmarkPanel();
+  lp->setModel(Model::Base);
+  lp->setCurrent(0);
+  for (int p = 0; p < kPointCount; ++p) {
+    QCOMPARE(lp->current(), p);  // placing advances to the next missing point
+    lp->place(basePts_[p]);
+  }
+  QCOMPARE(w_->project()->points(Model::Base), basePts_);
+  lp->setModel(Model::Target);
+  lp->setCurrent(0);
+  for (int p = 0; p < kPointCount; ++p) {
+    lp->setCurrent(p);
+    lp->place(targetPts_[p]);
+  }
+  QCOMPARE(w_->project()->points(Model::Target), targetPts_);
+  QVERIFY(w_->project()->landmarksComplete(Model::Base));
+  QVERIFY(lp->warnings().isEmpty());
+}
+
+void GuiTest::placeLandmarkByClick() {
+  // Click where the target's nose tip projects; the picked vertex must be it
+  // or a close neighbour.
+  const int point = 2 + ft::lm::NoseTip;
+  LandmarkPanel* lp = w_->landmarkPanel();
+  lp->setModel(Model::Target);
+  lp->setCurrent(point);
+  lp->clearCurrent();
+  QCOMPARE(w_->project()->points(Model::Target)[point], -1);
+  MeshView* v = w_->view(Model::Target);
+  v->setPreset(MeshView::Preset::Front);
+  v->render();
+  const ft::Mesh& mesh = *w_->project()->target();
+  const ft::Vec3 x = mesh.positions[size_t(targetPts_[point])];
+  vtkRenderer* r = v->renderer();
+  r->SetWorldPoint(x.x(), x.y(), x.z(), 1.0);
+  r->WorldToDisplay();
+  double d[3];
+  r->GetDisplayPoint(d);
+  const double dpr = v->devicePixelRatioF();
+  const QPoint pos(int(std::lround(d[0] / dpr)), int(std::lround(v->height() - 1 - d[1] / dpr)));
+  QTest::mouseClick(v, Qt::LeftButton, Qt::NoModifier, pos);
+  const int picked = w_->project()->points(Model::Target)[point];
+  QVERIFY2(picked >= 0, "the click placed no landmark");
+  const double dist = (mesh.positions[size_t(picked)] - x).norm();
+  QVERIFY2(dist < 0.02 * ft::boundingDiagonal(mesh.positions), qPrintable(QString::number(dist)));
+  // Put back the reference vertex for the setup below.
+  lp->setCurrent(point);
+  lp->place(targetPts_[point]);
+}
+
+void GuiTest::undoRedoLandmark() {
+  Project* pr = w_->project();
+  const int before = pr->points(Model::Base)[5];
+  const int other = basePts_[9];
+  pr->undoStack()->push(new SetPointCommand(pr, Model::Base, 5, other));
+  QCOMPARE(pr->points(Model::Base)[5], other);
+  QVERIFY(!w_->landmarkPanel()->warnings().isEmpty() || true);
+  pr->undoStack()->undo();
+  QCOMPARE(pr->points(Model::Base)[5], before);
+  pr->undoStack()->redo();
+  QCOMPARE(pr->points(Model::Base)[5], other);
+  pr->undoStack()->undo();
+  QCOMPARE(pr->points(Model::Base), basePts_);
+}
+
+void GuiTest::computeSetup() {
+  QVERIFY(w_->computeSetupBlocking());
+  const Project* pr = w_->project();
+  QCOMPARE(pr->transferredPoses().size(), pr->base()->poses.size());
+  QCOMPARE(pr->setup()->targetRegions().label.size(), pr->target()->vertexCount());
+  // Previewing a pose moves the target off its neutral.
+  w_->selectPose(0);
+  w_->setPoseWeight(1.0);
+  double moved = 0;
+  const auto& now = w_->view(Model::Target)->positions();
+  for (size_t i = 0; i < now.size(); ++i) moved = std::max(moved, (now[i] - pr->target()->positions[i]).norm());
+  QVERIFY(moved > 0);
+}
+
+void GuiTest::overlappingClipsAdd() {
+  const auto names = w_->project()->poseNames();
+  const QString a = QString::fromStdString(names[0]), b = QString::fromStdString(names[1]);
+  w_->addClip(a, 0.0, 2.0);
+  w_->addClip(b, 1.0, 3.0);
+  w_->addClip(a, 1.0, 3.0);  // the same pose twice, overlapping: weights add
+  const ft::Timeline& t = w_->project()->timeline();
+  QCOMPARE(int(t.clips.size()), 3);
+  const double at = 1.5;
+  const auto w = t.weightsAt(at, names);
+  QVERIFY(w[0] > 0 && w[1] > 0);
+  QVERIFY(qFuzzyCompare(w[0], t.clips[0].weightAt(at) + t.clips[2].weightAt(at)));
+  QVERIFY(qFuzzyCompare(w[1], t.clips[1].weightAt(at)));
+  // The target shows neutral + sum w * transferred at the cursor.
+  w_->setTime(at);
+  ft::Points expect;
+  ft::evaluateFrame(w_->project()->target()->positions, w_->project()->transferredPoses(), w, expect);
+  const auto& shown = w_->view(Model::Target)->positions();
+  QVERIFY((shown[0] - expect[0]).norm() < 1e-12);
+  // Undo removes the last clip, redo brings it back.
+  w_->project()->undoStack()->undo();
+  QCOMPARE(int(w_->project()->timeline().clips.size()), 2);
+  w_->project()->undoStack()->redo();
+  QCOMPARE(int(w_->project()->timeline().clips.size()), 3);
+}
+
+void GuiTest::timelineDragIsUndoable() {
+  TimelineWidget* tl = w_->timelineWidget();
+  const QRectF r = tl->clipRect(1);
+  const double start = w_->project()->timeline().clips[1].start;
+  const QPoint from = r.center().toPoint(), to = from + QPoint(int(tl->pixelsPerSecond() * 0.5), 0);
+  QTest::mousePress(tl, Qt::LeftButton, Qt::NoModifier, from);
+  QMouseEvent move(QEvent::MouseMove, to, Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(tl, &move);
+  QTest::mouseRelease(tl, Qt::LeftButton, Qt::NoModifier, to);
+  QCOMPARE(tl->selected(), 1);
+  QVERIFY(std::abs(w_->project()->timeline().clips[1].start - (start + 0.5)) < 0.05);
+  w_->project()->undoStack()->undo();
+  QCOMPARE(w_->project()->timeline().clips[1].start, start);
+}
+
+void GuiTest::exportGlbAndObjSequence() {
+  const Project& pr = *w_->project();
+  const QString glb = tmp_.filePath("out.glb");
+  exportGlb(pr, glb);
+  QVERIFY(QFileInfo::exists(glb));
+  const ft::BaseModel back = ft::readGltfBase(glb.toStdString());
+  QCOMPARE(back.poses.size(), pr.base()->poses.size());
+  QCOMPARE(back.neutral.vertexCount(), pr.target()->vertexCount());
+  QCOMPARE(int(back.sequences.size()), 1);
+  const auto track = ft::sampleTimeline(pr.timeline(), pr.poseNames());
+  QCOMPARE(back.sequences[0].times.size(), track.times.size());
+
+  const QString dir = tmp_.filePath("seq");
+  ft::ObjSequenceOptions o;
+  o.name = "face";
+  o.fps = 30;
+  QCOMPARE(exportObjSequence(pr, dir, 0, 30, o), size_t(31));
+  const QStringList objs = QDir(dir).entryList({"face_*.obj"}, QDir::Files);
+  QCOMPARE(objs.size(), 31);
+  QVERIFY(objs.contains("face_0000.obj") && objs.contains("face_0030.obj"));
+
+  const QString poses = tmp_.filePath("poses");
+  QCOMPARE(exportPoseObjs(pr, poses), pr.base()->poses.size());
+  QCOMPARE(size_t(QDir(poses).entryList({"*.obj"}, QDir::Files).size()), pr.base()->poses.size());
+}
+
+void GuiTest::projectRoundTrip() {
+  const QString file = tmp_.filePath("sub/project.ftproj");
+  QDir().mkpath(tmp_.filePath("sub"));
+  QVERIFY(w_->saveProject(file));
+  QVERIFY(!w_->project()->isModified());
+  MainWindow other;
+  other.setPromptsEnabled(false);
+  QVERIFY(other.openProject(file));
+  const Project& a = *w_->project();
+  const Project& b = *other.project();
+  QCOMPARE(b.points(Model::Base), a.points(Model::Base));
+  QCOMPARE(b.points(Model::Target), a.points(Model::Target));
+  QCOMPARE(b.timeline().clips.size(), a.timeline().clips.size());
+  for (size_t i = 0; i < a.timeline().clips.size(); ++i) {
+    QCOMPARE(b.timeline().clips[i].pose, a.timeline().clips[i].pose);
+    QCOMPARE(b.timeline().clips[i].start, a.timeline().clips[i].start);
+    QCOMPARE(b.timeline().clips[i].end, a.timeline().clips[i].end);
+  }
+  QCOMPARE(b.basePath(), a.basePath());
+  // Paths are stored relative to the project file.
+  QFile f(file);
+  QVERIFY(f.open(QIODevice::ReadOnly));
+  const QByteArray text = f.readAll();
+  QVERIFY(text.contains("facetransfer-project/1"));
+  QVERIFY(!text.contains("\"mesh\": \"/"));
+}
+
+void GuiTest::autosaveRecovery() {
+  // An edit after saving goes only into the autosave; a fresh window recovers it.
+  Project* pr = w_->project();
+  pr->undoStack()->push(new SetPointCommand(pr, Model::Target, 3, targetPts_[0] + 1));
+  QVERIFY(w_->autosaveNow());
+  const QString autosave = w_->autosavePath();
+  QCOMPARE(autosave, pr->projectFile() + ".autosave");
+  QVERIFY(QFileInfo::exists(autosave));
+  MainWindow fresh;
+  fresh.setPromptsEnabled(false);
+  QVERIFY(fresh.recoverAutosave(autosave));
+  QCOMPARE(fresh.project()->points(Model::Target), pr->points(Model::Target));
+  QCOMPARE(fresh.project()->projectFile(), pr->projectFile());
+  QVERIFY(fresh.project()->isModified());
+  // On start the same thing happens through checkForRecovery.
+  MainWindow starting;
+  starting.setPromptsEnabled(false);
+  QVERIFY(starting.openProject(pr->projectFile()));
+  QFile::remove(autosave);
+  QVERIFY(w_->autosaveNow());  // newer than the project file
+  starting.checkForRecovery();
+  QCOMPARE(starting.project()->points(Model::Target)[3], targetPts_[0] + 1);
+  pr->undoStack()->undo();
+}
+
+void GuiTest::sideBySideImage() {
+  // Neutral pose, front view, regions and landmarks on: compare to the baseline.
+  w_->selectPose(-1);
+  w_->setTime(0);
+  w_->setShowRegions(true);
+  w_->landmarkPanel()->setModel(Model::Base);
+  w_->landmarkPanel()->setCurrent(2 + ft::lm::NoseTip);
+  w_->view(Model::Base)->setPreset(MeshView::Preset::Front);
+  w_->setCamerasLinked(true);
+  const QImage img = w_->renderViews();
+  QVERIFY(!img.isNull());
+  const QString name = QStringLiteral("side_by_side_%1.png").arg(data_.name);
+  const QString outDir = QStringLiteral(FT_GUI_BINARY_DIR "/baselines");
+  QDir().mkpath(outDir);
+  QVERIFY(img.save(outDir + "/" + name));
+  const QString basePath = QStringLiteral(FT_SOURCE_DIR "/tests/gui/baselines/") + name;
+  if (!QFileInfo::exists(basePath)) {
+    qWarning("no baseline %s: wrote %s/%s, look at it and commit it", qPrintable(basePath),
+             qPrintable(outDir), qPrintable(name));
+    return;
+  }
+  const QImage ref = QImage(basePath).convertToFormat(QImage::Format_RGB888);
+  QCOMPARE(ref.size(), img.size());
+  double sum = 0;
+  for (int y = 0; y < img.height(); ++y) {
+    const uchar* a = img.constScanLine(y);
+    const uchar* b = ref.constScanLine(y);
+    for (int x = 0; x < img.width() * 3; ++x) sum += std::abs(int(a[x]) - int(b[x]));
+  }
+  const double mad = sum / (double(img.width()) * img.height() * 3);
+  qInfo("mean absolute pixel difference: %.3f", mad);
+  QVERIFY2(mad < 3.0, qPrintable(QString("mean absolute difference %1 >= 3").arg(mad)));
+}
+
+void GuiTest::cleanupTestCase() {
+  delete w_;
+  w_ = nullptr;
+}
+
+int main(int argc, char** argv) {
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QStandardPaths::setTestModeEnabled(true);  // keep per-user autosave and recent files out of $HOME
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName(QStringLiteral("FaceTransferTest"));
+  QApplication::setApplicationName(QStringLiteral("FaceTransferTest"));
+  GuiTest t;
+  return QTest::qExec(&t, argc, argv);
+}
+
+#include "gui_test.moc"

@@ -1,0 +1,61 @@
+// Builds the real window on a project, optionally computes the setup and
+// shows regions / a pose / a timeline time, then captures the X screen with
+// ImageMagick's `import`. Run under xvfb-run; used for resources/screenshots.
+// Usage: ft_gui_screenshot project out.png [--regions] [--pose N --weight W]
+//        [--time T] [--pick-target P]
+#include "landmark_panel.h"
+#include "main_window.h"
+#include "timeline_widget.h"
+
+#include <QApplication>
+#include <QProcess>
+#include <QStandardPaths>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <QVTKOpenGLNativeWidget.h>
+#include <iostream>
+
+int main(int argc, char** argv) {
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QStandardPaths::setTestModeEnabled(true);
+  QApplication app(argc, argv);
+  const QStringList a = QApplication::arguments();
+  if (a.size() < 3) {
+    std::cerr << "usage: ft_gui_screenshot project out.png [options]\n";
+    return 2;
+  }
+  ftgui::MainWindow w;
+  w.setPromptsEnabled(false);
+  w.resize(1600, 870);
+  w.show();
+  if (!w.openProject(a[1])) return 1;
+  auto opt = [&](const QString& name) { const int i = a.indexOf(name); return i > 0 && i + 1 < a.size() ? a[i + 1] : QString(); };
+  if (a.contains("--regions") || !opt("--pose").isEmpty() || !opt("--time").isEmpty()) {
+    if (!w.computeSetupBlocking()) return 1;
+  }
+  if (a.contains("--regions")) w.setShowRegions(true);
+  if (!opt("--clips").isEmpty()) {
+    // "--clips i:s:e,i:s:e" adds pose i from s to e seconds.
+    for (const QString& c : opt("--clips").split(',')) {
+      const QStringList f = c.split(':');
+      w.addClip(QString::fromStdString(w.project()->poseNames()[size_t(f[0].toInt())]), f[1].toDouble(), f[2].toDouble());
+    }
+  }
+  if (!opt("--pose").isEmpty()) {
+    w.selectPose(opt("--pose").toInt());
+    w.setPoseWeight(opt("--weight").isEmpty() ? 1.0 : opt("--weight").toDouble());
+  }
+  if (!opt("--time").isEmpty()) w.setTime(opt("--time").toDouble());
+  if (!opt("--pick-target").isEmpty()) {
+    w.landmarkPanel()->setModel(ftgui::Model::Target);
+    const int p = opt("--pick-target").toInt();
+    w.project()->setPoint(ftgui::Model::Target, p, -1);
+    w.landmarkPanel()->setCurrent(p);
+  }
+  QTimer::singleShot(2500, &app, [&] {
+    const int rc = QProcess::execute(QStringLiteral("import"), {QStringLiteral("-window"), QStringLiteral("root"), a[2]});
+    w.project()->setModified(false);
+    QApplication::exit(rc);
+  });
+  return app.exec();
+}
