@@ -70,16 +70,8 @@ Correspondence matchVertices(const Points& base, const std::vector<std::array<in
                              const std::vector<int>& targetLandmarks, MatchMode mode) {
   const auto trees = regionTrees(base, baseRegions, baseLandmarks);
   // Triangles around each base vertex, for the closest point on the surface.
-  std::vector<int> triStart(base.size() + 1, 0), triOf;
-  if (mode == MatchMode::Surface) {
-    for (const auto& t : baseTris)
-      for (int v : t) ++triStart[v + 1];
-    for (size_t i = 0; i < base.size(); ++i) triStart[i + 1] += triStart[i];
-    triOf.resize(triStart.back());
-    std::vector<int> fill(triStart.begin(), triStart.end() - 1);
-    for (size_t t = 0; t < baseTris.size(); ++t)
-      for (int v : baseTris[t]) triOf[fill[v]++] = static_cast<int>(t);
-  }
+  const VertexTriangles around =
+      mode == MatchMode::Surface ? vertexTriangles(base.size(), baseTris) : VertexTriangles{};
   // A whole-surface tree for target vertices on pieces without a region.
   std::vector<int> allIds(base.size());
   for (size_t i = 0; i < base.size(); ++i) allIds[i] = static_cast<int>(i);
@@ -117,8 +109,8 @@ Correspondence matchVertices(const Points& base, const std::vector<std::array<in
     c.vertex[v] = {ids[0], ids[0], ids[0]};
     c.weight[v] = {1, 0, 0};
     for (size_t k = 0; k < found; ++k)
-      for (int i = triStart[ids[k]]; i < triStart[ids[k] + 1]; ++i) {
-        const auto& t = baseTris[triOf[i]];
+      for (int i = around.start[ids[k]]; i < around.start[ids[k] + 1]; ++i) {
+        const auto& t = baseTris[around.tri[i]];
         const auto w = closestOnTriangle(p, base[t[0]], base[t[1]], base[t[2]]);
         const double d = (w[0] * base[t[0]] + w[1] * base[t[1]] + w[2] * base[t[2]] - p).squaredNorm();
         if (d < best) {

@@ -68,6 +68,19 @@ Adjacency vertexAdjacency(size_t n, const std::vector<std::array<int, 3>>& tris)
   return adj;
 }
 
+VertexTriangles vertexTriangles(size_t n, const std::vector<std::array<int, 3>>& tris) {
+  VertexTriangles vt;
+  vt.start.assign(n + 1, 0);
+  for (const auto& t : tris)
+    for (int v : t) ++vt.start[v + 1];
+  for (size_t i = 0; i < n; ++i) vt.start[i + 1] += vt.start[i];
+  vt.tri.resize(vt.start.back());
+  std::vector<int> fill(vt.start.begin(), vt.start.end() - 1);
+  for (size_t t = 0; t < tris.size(); ++t)
+    for (int v : tris[t]) vt.tri[fill[v]++] = static_cast<int>(t);
+  return vt;
+}
+
 std::vector<int> connectedComponents(const Adjacency& adj) {
   const int n = static_cast<int>(adj.start.size()) - 1;
   std::vector<int> comp(n, -1);

@@ -42,16 +42,7 @@ Regions fastMarchingRegions(const Points& positions, const std::vector<std::arra
   Regions r;
   r.label.assign(n, -1);
   r.distance.assign(n, std::numeric_limits<double>::infinity());
-  std::vector<int> start(n + 1, 0), triOf;
-  for (const auto& t : tris)
-    for (int v : t) ++start[v + 1];
-  for (size_t i = 0; i < n; ++i) start[i + 1] += start[i];
-  triOf.resize(start.back());
-  {
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (size_t t = 0; t < tris.size(); ++t)
-      for (int v : tris[t]) triOf[fill[v]++] = static_cast<int>(t);
-  }
+  const VertexTriangles around = vertexTriangles(n, tris);
   std::vector<char> alive(n, 0);
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
@@ -72,8 +63,8 @@ Regions fastMarchingRegions(const Points& positions, const std::vector<std::arra
     heap.pop();
     if (alive[v] || d > r.distance[v]) continue;
     alive[v] = 1;
-    for (int k = start[v]; k < start[v + 1]; ++k) {
-      const auto& t = tris[triOf[k]];
+    for (int k = around.start[v]; k < around.start[v + 1]; ++k) {
+      const auto& t = tris[around.tri[k]];
       const int i = t[0] == v ? 0 : t[1] == v ? 1 : 2;
       const int p = t[(i + 1) % 3], q = t[(i + 2) % 3];
       for (int side = 0; side < 2; ++side) {

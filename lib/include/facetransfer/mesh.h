@@ -57,6 +57,15 @@ struct Adjacency {
 
 Adjacency vertexAdjacency(size_t vertexCount, const std::vector<std::array<int, 3>>& tris);
 
+/// The triangles around each vertex, in compressed rows: vertex v's are
+/// tri[start[v]] .. tri[start[v+1]-1].
+struct VertexTriangles {
+  std::vector<int> start;  ///< size n+1
+  std::vector<int> tri;
+};
+
+VertexTriangles vertexTriangles(size_t vertexCount, const std::vector<std::array<int, 3>>& tris);
+
 /// Connected component id of every vertex (isolated vertices get their own).
 std::vector<int> connectedComponents(const Adjacency& adj);
 
