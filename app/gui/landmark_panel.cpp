@@ -75,6 +75,7 @@ LandmarkPanel::LandmarkPanel(Project* project, QWidget* parent)
 
   list_ = new QListWidget;
   list_->setObjectName(QStringLiteral("landmarkList"));
+  list_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   for (int p = 0; p < kPointCount; ++p) list_->addItem(QString());
   lay->addWidget(list_, 1);
   connect(list_, &QListWidget::currentRowChanged, this, [this](int row) {
@@ -145,10 +146,10 @@ void LandmarkPanel::refresh() {
   for (int p = 0; p < kPointCount; ++p) {
     auto* item = list_->item(p);
     const bool placed = pts[p] >= 0;
-    item->setText(QStringLiteral("%1  %2  %3")
-                      .arg(pointLabel(p), -3)
-                      .arg(pointName(p), -22)
-                      .arg(placed ? tr("vertex %1").arg(pts[p]) : tr("missing")));
+    item->setText(QStringLiteral("%1  %2 — %3")
+                      .arg(pointLabel(p), -2)
+                      .arg(pointName(p))
+                      .arg(placed ? QString::number(pts[p]) : tr("missing")));
     item->setForeground(placed ? QColor(30, 120, 40) : QColor(180, 40, 40));
   }
   list_->setCurrentRow(current_);

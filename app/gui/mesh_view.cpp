@@ -102,7 +102,6 @@ MeshView::MeshView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
     t->GetTextProperty()->SetColor(1, 1, 1);
     t->GetTextProperty()->SetBackgroundColor(0.1, 0.1, 0.1);
     t->GetTextProperty()->SetBackgroundOpacity(0.6);
-    t->SetDisplayOffset(7, 5);
     t->PickableOff();
     t->VisibilityOff();
     renderer_->AddActor(t);
@@ -197,8 +196,13 @@ void MeshView::updateGlyphs() {
     else prop->SetColor(0.95, 0.15, 0.15);
     spheres_[p]->SetRadius(size_ * (p == current_ ? 0.009 : 0.006));
     // The label sits just off the surface so the face does not hide it.
-    ft::Vec3 at = x + normals[v].normalized() * size_ * 0.01;
+    ft::Vec3 at = x + normals[v].normalized() * size_ * 0.03;
     labels_[p]->SetPosition(at.data());
+    // Lid labels above/below their lid and scale-point labels to the left,
+    // so close pairs (5/6, 7/8, 14/C) stay readable.
+    const bool upperLid = p == 2 + ft::lm::UpperRightEyelid || p == 2 + ft::lm::UpperLeftEyelid;
+    const bool lowerLid = p == 2 + ft::lm::LowerRightEyelid || p == 2 + ft::lm::LowerLeftEyelid;
+    labels_[p]->SetDisplayOffset(p < 2 ? -22 : 7, upperLid ? 12 : lowerLid ? -22 : 5);
   }
 }
 

@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
   }
   ftgui::MainWindow w;
   w.setPromptsEnabled(false);
-  w.resize(1600, 870);
+  w.setGeometry(0, 0, 1600, 900);
   w.show();
   if (!w.openProject(a[1])) return 1;
   auto opt = [&](const QString& name) { const int i = a.indexOf(name); return i > 0 && i + 1 < a.size() ? a[i + 1] : QString(); };
