@@ -113,7 +113,6 @@ Mesh readObj(const std::string& path) {
   m.positions.reserve(text.size() / 40);
   std::vector<int> fv, ft_, fn;
   std::vector<size_t> polyLine;  // the line of each polygon, for index errors
-  bool anyUV = false, anyNormal = false;
   forEachLine(text, [&](Cursor c, size_t line) {
     c.skipSpace();
     if (c.p >= c.end || *c.p == '#') return;
@@ -177,8 +176,6 @@ Mesh readObj(const std::string& path) {
         fn.push_back(static_cast<int>(ni));
       }
       if (fv.size() < 3) fail(path, line, "a face needs at least three corners");
-      anyUV |= hasT;
-      anyNormal |= hasN;
       m.addPolygon(fv, hasT ? ft_ : std::vector<int>{}, hasN ? fn : std::vector<int>{});
       polyLine.push_back(line);
     }
@@ -193,8 +190,6 @@ Mesh readObj(const std::string& path) {
         fail(path, polyLine[p], "face " + std::to_string(p + 1) + " references vertex " +
                                     std::to_string(m.polyVerts[k] + 1) + " of " +
                                     std::to_string(m.positions.size()));
-  (void)anyUV;
-  (void)anyNormal;
   return m;
 }
 
