@@ -3,6 +3,8 @@
 // (kept apart because CGAL's shortest path is slow to compile).
 #include "facetransfer/regions.h"
 
+#include "geodesic_front.h"
+
 #include "facetransfer/error.h"
 
 #include <limits>
@@ -13,16 +15,9 @@ namespace ft {
 Regions dijkstraRegions(const Points& positions, const Adjacency& adj, const std::vector<int>& sources,
                         double radius) {
   const size_t n = positions.size();
-  Regions r;
-  r.label.assign(n, -1);
-  r.distance.assign(n, std::numeric_limits<double>::infinity());
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
-  for (size_t s = 0; s < sources.size(); ++s) {
-    r.distance[sources[s]] = 0;
-    r.label[sources[s]] = static_cast<int>(s);
-    heap.emplace(0.0, sources[s]);
-  }
+  Front front(n, sources);
+  Regions& r = front.regions;
+  auto& heap = front.heap;
   while (!heap.empty()) {
     const auto [d, v] = heap.top();
     heap.pop();
@@ -38,7 +33,7 @@ Regions dijkstraRegions(const Points& positions, const Adjacency& adj, const std
       }
     }
   }
-  return r;
+  return std::move(r);  // r refers into the front
 }
 
 Regions geodesicRegions(const Points& positions, const std::vector<std::array<int, 3>>& tris,

@@ -6,6 +6,8 @@
 // CGAL's exact geodesics at a small fraction of the cost.
 #include "facetransfer/regions.h"
 
+#include "geodesic_front.h"
+
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -39,18 +41,11 @@ double unfoldedUpdate(const Vec3& A, const Vec3& B, const Vec3& C, double dA, do
 Regions fastMarchingRegions(const Points& positions, const std::vector<std::array<int, 3>>& tris,
                             const std::vector<int>& sources) {
   const size_t n = positions.size();
-  Regions r;
-  r.label.assign(n, -1);
-  r.distance.assign(n, std::numeric_limits<double>::infinity());
   const VertexTriangles around = vertexTriangles(n, tris);
   std::vector<char> alive(n, 0);
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
-  for (size_t s = 0; s < sources.size(); ++s) {
-    r.distance[sources[s]] = 0;
-    r.label[sources[s]] = static_cast<int>(s);
-    heap.emplace(0.0, sources[s]);
-  }
+  Front front(n, sources);
+  Regions& r = front.regions;
+  auto& heap = front.heap;
   auto offer = [&](int v, double d, int label) {
     if (d < r.distance[v]) {
       r.distance[v] = d;
@@ -80,7 +75,7 @@ Regions fastMarchingRegions(const Points& positions, const std::vector<std::arra
       }
     }
   }
-  return r;
+  return std::move(r);  // r refers into the front
 }
 
 }  // namespace ft
