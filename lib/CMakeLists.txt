@@ -14,7 +14,11 @@ add_library(facetransfer_core STATIC
   src/progress.cpp
   src/regions.cpp
   src/regions_fmm.cpp
+  src/registration.cpp
+  src/registration_transfer.cpp
   src/sequence.cpp
+  src/surface_index.cpp
+  src/shape_aware.cpp
   src/smoothing.cpp
   src/timeline.cpp
   src/transfer.cpp

@@ -58,7 +58,7 @@ struct InputGuard {
 
 struct PairArgs {
   std::string base, baseShapes, baseLandmarks, target, targetLandmarks;
-  std::string method = "vertex", match = "surface", geodesic = "fmm";
+  std::string method = "vertex", match = "surface", geodesic = "fmm", motionScale = "auto";
   int smoothDepth = 0;
   bool noEyelid = false;
   ClusterParams cluster;
@@ -70,8 +70,13 @@ struct PairArgs {
     c->add_option("--base-landmarks", baseLandmarks, "Base landmark file (facetransfer-landmarks/1)")->required();
     c->add_option("--target", target, "Target mesh: OBJ, PLY, OFF, STL, glTF or GLB")->required();
     c->add_option("--target-landmarks", targetLandmarks, "Target landmark file")->required();
-    c->add_option("--method", method, "vertex (METHOD.md §4) or cluster (§3)")
-        ->check(CLI::IsMember({"vertex", "cluster"}))->capture_default_str();
+    c->add_option("--method", method,
+                  "registration (dense non-rigid fit, shape-aware motion), vertex (METHOD.md §4) or cluster (§3)")
+        ->check(CLI::IsMember({"registration", "vertex", "cluster"}))->capture_default_str();
+    c->add_option("--motion-scale", motionScale,
+                  "registration: auto (stretches carried, same-size faces keep the base's motion), "
+                  "affine (the fit's stretch always), similarity (landmark scale only)")
+        ->check(CLI::IsMember({"auto", "affine", "similarity"}))->capture_default_str();
     c->add_option("--match", match, "vertex: closest base vertex; surface: closest point on the base surface")
         ->check(CLI::IsMember({"vertex", "surface"}))->capture_default_str();
     c->add_option("--geodesic", geodesic, "Region distances: exact (CGAL), fmm (fast marching, near-exact) or dijkstra (edges)")
@@ -93,6 +98,9 @@ struct PairArgs {
     s.smoothDepth = smoothDepth;
     s.eyelidCorrection = !noEyelid;
     s.cluster = cluster;
+    s.motionScale = motionScale == "affine"       ? MotionScale::Affine
+                    : motionScale == "similarity" ? MotionScale::Similarity
+                                                  : MotionScale::Auto;
     return s;
   }
 };

@@ -11,12 +11,20 @@
 
 namespace ft {
 
-const char* toString(Method m) { return m == Method::Vertex ? "vertex" : "cluster"; }
+const char* toString(Method m) {
+  switch (m) {
+    case Method::Vertex: return "vertex";
+    case Method::Cluster: return "cluster";
+    case Method::Registration: return "registration";
+  }
+  return "?";
+}
 
 Method methodFromString(const std::string& s) {
   if (s == "vertex") return Method::Vertex;
   if (s == "cluster") return Method::Cluster;
-  throw InputError("", "unknown method '" + s + "' (use vertex or cluster)");
+  if (s == "registration") return Method::Registration;
+  throw InputError("", "unknown method '" + s + "' (use registration, vertex or cluster)");
 }
 
 namespace {
@@ -43,6 +51,10 @@ TransferSetup::TransferSetup(const Mesh& base, const Landmarks& bl, const Mesh& 
   targetCommon_ = targetFrame_.toCommon(target.positions);
   baseSources_ = sourcesOf(bl);
   targetSources_ = sourcesOf(tl);
+  baseKeyPoints_ = baseSources_;
+  baseKeyPoints_.insert(baseKeyPoints_.end(), {bl.forehead, bl.chin});
+  targetKeyPoints_ = targetSources_;
+  targetKeyPoints_.insert(targetKeyPoints_.end(), {tl.forehead, tl.chin});
   // A base displacement enters the common frame scaled by the base's factor
   // and leaves it rotated and scaled into the target's own axes and units.
   baseToTarget_ = targetFrame_.R.transpose() * (baseFrame_.scale / targetFrame_.scale);
@@ -50,12 +62,25 @@ TransferSetup::TransferSetup(const Mesh& base, const Landmarks& bl, const Mesh& 
   const Triangulation bt = triangulate(base), tt = triangulate(target);
   noteDegenerate(warnings_, base, bt);
   noteDegenerate(warnings_, target, tt);
-  if (settings.method == Method::Vertex)
-    buildVertexMap(bt, tt, progress);
-  else
-    buildClusterMap(tt, progress);
+  switch (settings.method) {
+    case Method::Vertex: buildVertexMap(bt, tt, progress); break;
+    case Method::Cluster: buildClusterMap(tt, progress); break;
+    case Method::Registration: buildRegistrationMap(bt, tt, progress); break;
+  }
   if (settings.smoothDepth > 0) applySmoothing(tt);
   report(progress, "setup", 1.0);
+}
+
+void TransferSetup::mapFromCorrespondence() {
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(targetCount_ * 3);
+  for (size_t v = 0; v < targetCount_; ++v)
+    for (int k = 0; k < 3; ++k)
+      if (correspondence_.weight[v][k] != 0)
+        trip.emplace_back(static_cast<int>(v), correspondence_.vertex[v][k],
+                          correspondence_.weight[v][k] * eyelidFactor_[v]);
+  map_.resize(static_cast<Eigen::Index>(targetCount_), static_cast<Eigen::Index>(baseCount_));
+  map_.setFromTriplets(trip.begin(), trip.end());
 }
 
 Points TransferSetup::transferDisplacement(const Points& baseDisplacement) const {

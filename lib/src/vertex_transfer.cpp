@@ -41,15 +41,7 @@ void TransferSetup::buildVertexMap(const Triangulation& bt, const Triangulation&
     }
   }
 
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(targetCount_ * 3);
-  for (size_t v = 0; v < targetCount_; ++v)
-    for (int k = 0; k < 3; ++k)
-      if (correspondence_.weight[v][k] != 0)
-        trip.emplace_back(static_cast<int>(v), correspondence_.vertex[v][k],
-                          correspondence_.weight[v][k] * eyelidFactor_[v]);
-  map_.resize(static_cast<Eigen::Index>(targetCount_), static_cast<Eigen::Index>(baseCount_));
-  map_.setFromTriplets(trip.begin(), trip.end());
+  mapFromCorrespondence();
   report(pf, "matching", 1.0);
 }
 

@@ -9,6 +9,7 @@
 #include "facetransfer/normalize.h"
 #include "facetransfer/progress.h"
 #include "facetransfer/regions.h"
+#include "facetransfer/registration.h"
 #include <Eigen/Sparse>
 #include <memory>
 #include <string>
@@ -18,6 +19,7 @@ namespace ft {
 enum class Method {
   Vertex,   ///< METHOD.md §4, vertex-based transfer (the main method)
   Cluster,  ///< METHOD.md §3, weighted clusters
+  Registration,  ///< issue 7: dense correspondence by non-rigid registration
 };
 const char* toString(Method m);
 Method methodFromString(const std::string& s);
@@ -36,6 +38,9 @@ struct Settings {
   GeodesicAlgorithm geodesic = GeodesicAlgorithm::FastMarching;
   bool eyelidCorrection = true;
   int smoothDepth = 0;  ///< k-ring displacement smoothing, 0 = off (METHOD.md §4.4)
+  RegistrationParams registration;
+  /// Registration only: how displacements are sized (see shapeAwareMotion).
+  MotionScale motionScale = MotionScale::Auto;
 };
 
 /// Weight of a target vertex at geodesic distance d from a landmark (§3).
@@ -62,6 +67,8 @@ public:
   const Regions& targetRegions() const { return targetRegions_; }
   /// Empty for the cluster method.
   const Correspondence& correspondence() const { return correspondence_; }
+  /// The base fitted onto the target (common frame); empty unless registration.
+  const Points& fittedBase() const { return fittedBase_; }
   const Settings& settings() const { return settings_; }
   /// Per-target-vertex eyelid magnitude factor (1 outside the lid regions).
   const std::vector<double>& eyelidFactor() const { return eyelidFactor_; }
@@ -71,17 +78,22 @@ public:
 private:
   void buildVertexMap(const Triangulation& bt, const Triangulation& tt, const ProgressFn& pf);
   void buildClusterMap(const Triangulation& tt, const ProgressFn& pf);
+  void buildRegistrationMap(const Triangulation& bt, const Triangulation& tt, const ProgressFn& pf);
   void applySmoothing(const Triangulation& tt);
+  /// map_ from correspondence_, each row scaled by eyelidFactor_.
+  void mapFromCorrespondence();
 
   Settings settings_;
   size_t baseCount_ = 0, targetCount_ = 0;
   Frame baseFrame_, targetFrame_;
   Points baseCommon_, targetCommon_;
   std::vector<int> baseSources_, targetSources_;
+  std::vector<int> baseKeyPoints_, targetKeyPoints_;  ///< sources + forehead, chin
   Regions baseRegions_, targetRegions_;
   Correspondence correspondence_;
   std::vector<double> eyelidFactor_;
   Eigen::SparseMatrix<double, Eigen::RowMajor> map_;
+  Points fittedBase_;
   Eigen::Matrix3d baseToTarget_;  ///< common-frame displacement -> target units
   std::vector<std::string> warnings_;
 };

@@ -1,0 +1,212 @@
+// facetransfer_accuracy: E_rel of each method on the ICT cases
+// (../shared/data/ict/targets), per expression group, and on harder variants
+// of each case made here: the target stretched along one axis (its truth
+// stretched with it), and every target landmark moved ~3 mm along the
+// surface. Prints one row per case, variant and method. Not part of ctest.
+//
+//   build/bin/facetransfer_accuracy [--shared DIR] [--methods registration,vertex,cluster]
+//                                   [--cases a,b] [--variants plain,stretch,noise]
+//                                   [--stiffness-start A] [--stiffness-end A] [--steps N]
+//                                   [--iterations N] [--landmark-weight W] [--motion-scale similarity|affine|auto]
+#include "facetransfer/base_model.h"
+#include "facetransfer/eval.h"
+#include "facetransfer/io.h"
+#include "facetransfer/transfer.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+
+using namespace ft;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string x; std::getline(ss, x, ',');)
+    if (!x.empty()) out.push_back(x);
+  return out;
+}
+
+const char* groupOf(const std::string& e) {
+  if (e.rfind("brow", 0) == 0) return "brows";
+  if (e.rfind("eye", 0) == 0) return "eyes";
+  if (e.rfind("mouth", 0) == 0) return "mouth";
+  if (e.rfind("jaw", 0) == 0) return "jaw";
+  return "cheek/nose";
+}
+
+struct Case {
+  std::string name;
+  Mesh target;
+  Landmarks lms;
+  std::vector<char> mask;
+  std::map<std::string, Points> truth;
+};
+
+Case loadCase(const std::string& dir) {
+  Case c;
+  c.name = fs::path(dir).filename().string();
+  c.target = readMesh(dir + "/neutral.obj");
+  c.lms = readLandmarks(dir + "/landmarks.json", c.target);
+  const EvalCase e = loadEvalCase(dir);
+  c.mask = e.mask;
+  for (const auto& x : e.expressions) c.truth[x] = e.truth(x);
+  return c;
+}
+
+// x -> centre + S (x - centre) on the neutral and on every truth shape, so the
+// truth motion is stretched exactly as the face is.
+Case stretched(const Case& in) {
+  Case c = in;
+  c.name += "+stretch";
+  Vec3 centre = Vec3::Zero();
+  for (const Vec3& p : in.target.positions) centre += p;
+  centre /= static_cast<double>(in.target.positions.size());
+  const Eigen::Matrix3d S = Eigen::Vector3d(0.92, 1.18, 1.0).asDiagonal();
+  auto f = [&](Points& pts) {
+    for (Vec3& p : pts) p = centre + S * (p - centre);
+  };
+  f(c.target.positions);
+  for (auto& [name, t] : c.truth) f(t);
+  return c;
+}
+
+// Every landmark and scale point moved to a vertex about 3 mm away (3 mm on
+// the ICT base's 146 mm face length, scaled to the target).
+Case noisy(const Case& in, unsigned seed) {
+  Case c = in;
+  c.name += "+noise";
+  const auto& P = in.target.positions;
+  const double r = 3.0 / 146.0 * (P[in.lms.forehead] - P[in.lms.chin]).norm();
+  std::mt19937 rng(seed);
+  auto move = [&](int v) {
+    std::vector<int> ring;
+    for (size_t u = 0; u < P.size(); ++u) {
+      const double d = (P[u] - P[v]).norm();
+      if (d > 0.75 * r && d < 1.25 * r) ring.push_back(static_cast<int>(u));
+    }
+    if (ring.empty()) return v;
+    return ring[std::uniform_int_distribution<size_t>(0, ring.size() - 1)(rng)];
+  };
+  for (int& v : c.lms.vertex) v = move(v);
+  c.lms.forehead = move(c.lms.forehead);
+  c.lms.chin = move(c.lms.chin);
+  return c;
+}
+
+struct Score {
+  double err = 0, motion = 0;
+  void add(double e, double m) { err += e, motion += m; }
+  double eRel() const { return motion > 0 ? err / motion : 0; }
+};
+
+Settings gTuning;
+bool gRawMap = false;  // registration parameters from the command line
+
+void run(const BaseModel& base, const Landmarks& bl, const Case& c, const std::string& methodName) {
+  Settings s = gTuning;
+  s.method = methodFromString(methodName);
+  const auto t0 = std::chrono::steady_clock::now();
+  const TransferSetup setup(base.neutral, bl, c.target, c.lms, s);
+  const double setupS = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Score pooled;
+  std::map<std::string, Score> groups, named;
+  double poseMs = 0;
+  for (const auto& [expr, truth] : c.truth) {
+    const int i = base.poseIndex(expr);
+    if (i < 0) continue;
+    const auto p0 = std::chrono::steady_clock::now();
+    Points d = setup.transferDisplacement(base.poses[static_cast<size_t>(i)].displacement);
+    if (gRawMap) {  // diagnostic: the correspondence alone, displacements copied unscaled
+      const auto& bd = base.poses[static_cast<size_t>(i)].displacement;
+      for (size_t v = 0; v < d.size(); ++v) {
+        d[v] = Vec3::Zero();
+        for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(setup.map(), static_cast<Eigen::Index>(v)); it; ++it)
+          d[v] += it.value() * bd[static_cast<size_t>(it.col())];
+      }
+    }
+    poseMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - p0).count();
+    Score one;
+    for (size_t v = 0; v < d.size(); ++v) {
+      if (!c.mask[v]) continue;
+      const Vec3& n = c.target.positions[v];
+      one.add((n + d[v] - truth[v]).norm(), (truth[v] - n).norm());
+    }
+    pooled.add(one.err, one.motion);
+    groups[groupOf(expr)].add(one.err, one.motion);
+    named[expr] = one;
+  }
+  auto g = [&](const char* k) { return groups.count(k) ? groups[k].eRel() : NAN; };
+  auto e = [&](const char* k) { return named.count(k) ? named[k].eRel() : NAN; };
+  std::printf("%-24s %-12s %6.3f | %5.3f %5.3f %5.3f %5.3f %5.3f | %5.3f %5.3f %5.3f | %6.2f %6.2f\n",
+              c.name.c_str(), methodName.c_str(), pooled.eRel(), g("brows"), g("eyes"), g("mouth"),
+              g("jaw"), g("cheek/nose"), e("eyeBlink_L"), e("eyeBlink_R"), e("jawOpen"), setupS,
+              poseMs / static_cast<double>(std::max<size_t>(1, c.truth.size())));
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string shared = (fs::path(FT_SOURCE_DIR) / ".." / "shared").string();
+  std::vector<std::string> methods{"registration", "vertex", "cluster"};
+  std::vector<std::string> cases{"dev_remesh_id", "dev_dense_id", "dev_moved"};
+  std::vector<std::string> variants{"plain", "stretch", "noise"};
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--shared") shared = v;
+    else if (a == "--methods") methods = split(v);
+    else if (a == "--cases") cases = split(v);
+    else if (a == "--variants") variants = split(v);
+    else if (a == "--stiffness-start") gTuning.registration.stiffnessStart = std::stod(v);
+    else if (a == "--stiffness-end") gTuning.registration.stiffnessEnd = std::stod(v);
+    else if (a == "--steps") gTuning.registration.stiffnessSteps = std::stoi(v);
+    else if (a == "--iterations") gTuning.registration.iterationsPerStep = std::stoi(v);
+    else if (a == "--landmark-weight") gTuning.registration.landmarkWeight = std::stod(v);
+    else if (a == "--boundary-weight") gTuning.registration.boundaryWeight = std::stod(v);
+    else if (a == "--target-term") gTuning.registration.targetTermWeight = std::stod(v);
+    else if (a == "--affine-iterations") gTuning.registration.affineIterations = std::stoi(v);
+    else if (a == "--landmark-decay") gTuning.registration.landmarkDecay = std::stod(v);
+    else if (a == "--dead-zone") gTuning.registration.motionDeadZone = std::stod(v);
+    else if (a == "--full-at") gTuning.registration.motionFullAt = std::stod(v);
+    else if (a == "--raw-map") gRawMap = v == "on";
+    else if (a == "--motion-scale")
+      gTuning.motionScale = v == "similarity" ? MotionScale::Similarity : v == "affine" ? MotionScale::Affine : MotionScale::Auto;
+    else {
+      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,noise]\n", argv[0]);
+      return 2;
+    }
+  }
+  const std::string ict = shared + "/data/ict";
+  if (!fs::exists(ict + "/base/neutral.obj")) {
+    std::fprintf(stderr, "facetransfer_accuracy: %s is absent\n", ict.c_str());
+    return 1;
+  }
+  try {
+    const BaseModel base = loadBaseObjFolder(ict + "/base/neutral.obj", ict + "/base/shapes");
+    const Landmarks bl = readLandmarks(ict + "/base/landmarks.json", base.neutral);
+    std::printf("%-24s %-12s %6s | %5s %5s %5s %5s %5s | %5s %5s %5s | %6s %6s\n", "case", "method",
+                "pooled", "brows", "eyes", "mouth", "jaw", "ch/no", "blnkL", "blnkR", "jawOp", "setupS",
+                "poseMs");
+    for (const auto& name : cases) {
+      const Case c = loadCase(ict + "/targets/" + name);
+      for (const auto& variant : variants) {
+        const Case v = variant == "stretch" ? stretched(c) : variant == "noise" ? noisy(c, 7) : c;
+        for (const auto& m : methods) run(base, bl, v, m);
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "facetransfer_accuracy: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,96 @@
+// Dense correspondence by non-rigid registration (issue 7; after Amberg et
+// al. 2007, "Optimal step nonrigid ICP"): the base surface is deformed onto
+// the target, landmarks only initializing the fit, and every target vertex
+// then takes the base surface point the deformed base puts under it.
+#pragma once
+#include "facetransfer/matching.h"
+#include "facetransfer/mesh.h"
+#include "facetransfer/progress.h"
+#include "facetransfer/regions.h"
+#include <Eigen/Dense>
+#include <array>
+#include <vector>
+
+namespace ft {
+
+/// Sides of the mouth and eye openings. A point on one side must never
+/// correspond to a point on the other (upper lip to lower lip, ...).
+enum SeamSide : signed char {
+  NoSide = 0,
+  UpperLipSide, LowerLipSide,
+  UpperRightLidSide, LowerRightLidSide,
+  UpperLeftLidSide, LowerLeftLidSide,
+};
+constexpr int kSeamSideCount = 7;
+
+/// Seam sides from the geodesic regions of the 14 landmarks: the openings are
+/// boundaries, so the lip and lid regions split exactly at them.
+std::vector<signed char> seamSides(const Regions& regions);
+
+struct RegistrationParams {
+  /// Iterations of the first, global affine fit.
+  int affineIterations = 8;
+  /// Bending stiffness relative to one data point, from stiff (the affine fit
+  /// barely bends) to loose (follows the target), in geometric steps.
+  double stiffnessStart = 6000, stiffnessEnd = 600;
+  int stiffnessSteps = 8;
+  int iterationsPerStep = 3;
+  /// Landmark weight relative to one data point, at the first step. It
+  /// decays as (stiffness ratio)^landmarkDecay, so landmarks start the fit
+  /// and the surfaces finish it: misplaced landmarks then matter little.
+  double landmarkWeight = 50, landmarkDecay = 2;
+  /// Weight of a base boundary vertex pulled onto the target's boundary.
+  double boundaryWeight = 1;
+  /// Weight of the target-to-base closest points in the affine fit (per
+  /// target vertex, relative to the base-to-target ones after both are
+  /// normalized by vertex count).
+  double targetTermWeight = 1;
+  /// Displacement sizing for MotionScale::Auto (see shapeAwareMotion).
+  double motionDeadZone = 0.06, motionFullAt = 0.12;
+  /// Closest points whose normals differ by more than this are ignored.
+  double maxNormalAngleDeg = 60;
+};
+
+/// One side of the fit: positions in the common frame, triangles, seam sides
+/// and the 16 key points (14 landmarks, forehead, chin).
+struct RegistrationInput {
+  const Points* positions = nullptr;
+  const std::vector<std::array<int, 3>>* tris = nullptr;
+  std::vector<signed char> sides;
+  std::vector<int> keyPoints;
+};
+
+struct Registration {
+  Points fittedBase;             ///< base vertices after the fit (common frame)
+  Correspondence targetToBase;   ///< every target vertex on the (undeformed) base surface
+  /// Linear part of the least-squares affine map of the base onto its fit
+  /// (over the matched vertices): how the target is stretched relative to
+  /// the base, beyond the landmarks' similarity.
+  Eigen::Matrix3d linear = Eigen::Matrix3d::Identity();
+  double meanResidual = 0;       ///< mean target-to-fit distance at the end (common units)
+  std::array<double, 2> seconds{};  ///< time spent matching and solving
+};
+
+/// How base displacements are sized for the target.
+enum class MotionScale {
+  Similarity,  ///< by the landmarks' similarity scale (as METHOD.md)
+  Affine,      ///< by the registration's whole affine map
+  Auto,        ///< affine stretches kept, identity-sized differences dropped (shapeAwareMotion)
+};
+
+/// The linear map carrying a base displacement into the target, from the
+/// fitted map M (target units per base unit, rotation included).
+/// A face is "the same size" when M's scale is within 10% of a common unit
+/// ratio (1, 10, 100, 1000, 2.54 and their inverses...): it then gets the base's
+/// motion in that unit, since two adult heads that differ by a few percent
+/// move their skin by about the same amount (ICT's identity-independent
+/// expression deltas encode this too). A stretch along an axis that clearly
+/// exceeds identity variation (more than `fullAt`) is carried over whole, with
+/// a linear ramp from `deadZone`. Rotation is always kept.
+Eigen::Matrix3d shapeAwareMotion(const Eigen::Matrix3d& M, double deadZone = 0.06, double fullAt = 0.12);
+
+Registration registerBaseToTarget(const RegistrationInput& base, const RegistrationInput& target,
+                                  const RegistrationParams& params = {},
+                                  const ProgressFn& progress = {});
+
+}  // namespace ft

@@ -1,0 +1,275 @@
+// Non-rigid registration of the base onto the target (issue 7, step 1).
+//
+// Unknowns: a displacement U_i per base vertex. Each iteration minimises
+//   alpha * sum_edges |U_i - U_j|^2                     (membrane stiffness)
+// + sum_base   w_i |B_i + U_i - c_i|^2                  (base -> closest target point)
+// + sum_target w_j |sum_k l_k (B_k + U_k) - T_j|^2      (target -> closest fitted-base point)
+// + beta  * sum_landmarks |B_l + U_l - T_l|^2
+// + gamma * sum_base boundary |B_i + U_i - b_i|^2       (openings onto openings)
+// with closest points from the previous iteration, as in Amberg et al.'s
+// optimal-step ICP. Matches that cross a seam, land on a boundary from the
+// inside, or face the wrong way are dropped. Alpha goes from stiff to loose;
+// beta decays with it, so the landmarks only start the fit.
+#include "facetransfer/registration.h"
+
+#include "facetransfer/error.h"
+#include "facetransfer/landmarks.h"
+#include "parallel.h"
+#include "surface_index.h"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace ft {
+
+std::vector<signed char> seamSides(const Regions& regions) {
+  std::vector<signed char> s(regions.label.size(), NoSide);
+  for (size_t v = 0; v < s.size(); ++v) {
+    switch (regions.label[v]) {
+      case lm::UpperLip: s[v] = UpperLipSide; break;
+      case lm::LowerLip: s[v] = LowerLipSide; break;
+      case lm::UpperRightEyelid: s[v] = UpperRightLidSide; break;
+      case lm::LowerRightEyelid: s[v] = LowerRightLidSide; break;
+      case lm::UpperLeftEyelid: s[v] = UpperLeftLidSide; break;
+      case lm::LowerLeftEyelid: s[v] = LowerLeftLidSide; break;
+      default: break;
+    }
+  }
+  return s;
+}
+
+namespace {
+
+using SpMat = Eigen::SparseMatrix<double>;
+using Trip = Eigen::Triplet<double>;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+bool normalsAgree(const Vec3& a, const Vec3& b, double cosMax) { return a.dot(b) >= cosMax; }
+
+Vec3 hitNormal(const Points& normals, const std::array<int, 3>& t, const std::array<double, 3>& w) {
+  const Vec3 n = w[0] * normals[t[0]] + w[1] * normals[t[1]] + w[2] * normals[t[2]];
+  const double len = n.norm();
+  return len > 0 ? Vec3(n / len) : n;
+}
+
+// The affine map best taking `from` onto `to` over the selected vertices.
+Eigen::Matrix3d linearPart(const Points& from, const Points& to, const std::vector<char>& use) {
+  Vec3 cf = Vec3::Zero(), ct = Vec3::Zero();
+  double n = 0;
+  for (size_t i = 0; i < from.size(); ++i)
+    if (use[i]) cf += from[i], ct += to[i], n += 1;
+  if (n < 4) return Eigen::Matrix3d::Identity();
+  cf /= n, ct /= n;
+  Eigen::Matrix3d ff = Eigen::Matrix3d::Zero(), tf = Eigen::Matrix3d::Zero();
+  for (size_t i = 0; i < from.size(); ++i)
+    if (use[i]) {
+      const Vec3 a = from[i] - cf, b = to[i] - ct;
+      ff += a * a.transpose();
+      tf += b * a.transpose();
+    }
+  if (std::abs(ff.determinant()) < 1e-18) return Eigen::Matrix3d::Identity();
+  return tf * ff.inverse();
+}
+
+// L^T L with L the mean-value graph Laplacian (L x)_i = x_i - mean of its
+// neighbours: it penalizes changes of the displacement's slope rather than
+// the slope, so smooth differences of shape between two faces cost little and
+// the fit does not slide along the surface to avoid them.
+SpMat bendingMatrix(size_t n, const std::vector<std::array<int, 3>>& tris) {
+  const Adjacency adj = vertexAdjacency(n, tris);
+  std::vector<Trip> t;
+  for (size_t i = 0; i < n; ++i) {
+    const int deg = adj.start[i + 1] - adj.start[i];
+    if (!deg) continue;
+    t.emplace_back(static_cast<int>(i), static_cast<int>(i), 1.0);
+    for (int k = adj.start[i]; k < adj.start[i + 1]; ++k) t.emplace_back(static_cast<int>(i), adj.nbr[k], -1.0 / deg);
+  }
+  SpMat L(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  L.setFromTriplets(t.begin(), t.end());
+  SpMat K = SpMat(L.transpose()) * L;
+  // Every diagonal entry stored, so adding the data weights keeps the pattern.
+  SpMat I(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  I.setIdentity();
+  return K + 0.0 * I;
+}
+
+}  // namespace
+
+Registration registerBaseToTarget(const RegistrationInput& bIn, const RegistrationInput& tIn,
+                                  const RegistrationParams& prm, const ProgressFn& progress) {
+  const Points& B = *bIn.positions;
+  const Points& T = *tIn.positions;
+  const auto& btris = *bIn.tris;
+  const auto& ttris = *tIn.tris;
+  const size_t n = B.size(), m = T.size();
+  if (bIn.keyPoints.size() != tIn.keyPoints.size())
+    throw InputError("", "registration needs the same key points on both models");
+
+  SurfaceIndex targetIndex(ttris, tIn.sides, m);
+  targetIndex.build(T);
+  SurfaceIndex baseIndex(btris, bIn.sides, n);
+  const Points targetNormals = vertexNormals(T, ttris);
+  const std::vector<signed char>& bSide = baseIndex.sides();
+  const std::vector<signed char>& tSide = targetIndex.sides();
+
+  // Target boundary vertices, for pulling the base's openings onto the target's.
+  Points tbPts;
+  std::vector<int> tbIds;
+  for (size_t v = 0; v < m; ++v)
+    if (targetIndex.boundary()[v]) tbPts.push_back(T[v]), tbIds.push_back(static_cast<int>(v));
+  const PointTree targetBoundary(tbPts, tbIds);
+
+  Registration out;
+  Points X = B;  // the fitted base
+  const double cosMax = std::cos(prm.maxNormalAngleDeg * M_PI / 180.0);
+  const double targetWeight =
+      prm.targetTermWeight * static_cast<double>(n) / static_cast<double>(std::max<size_t>(m, 1));
+  std::vector<SurfaceHit> bh(n), th(m);
+  std::vector<char> bOk(n, 0), tOk(m, 0);
+  double reject = 0;
+
+  // Closest points both ways between the current fit X and the target, with
+  // the matches that cross a seam, end on a boundary, face the wrong way or
+  // lie far off (another part of the head) dropped.
+  double solveSeconds = 0, matchSeconds = 0;
+  auto findMatches = [&](bool targetSide) {
+    const auto tM = std::chrono::steady_clock::now();
+    if (targetSide) baseIndex.build(X);
+    const Points xNormals = vertexNormals(X, btris);
+    parallelFor(n, [&](size_t i) { bh[i] = targetIndex.closest(X[i], bSide[i]); }, 512);
+    if (targetSide) parallelFor(m, [&](size_t j) { th[j] = baseIndex.closest(T[j], tSide[j]); }, 512);
+    std::vector<double> bd;
+    for (size_t i = 0; i < n; ++i) {
+      const SurfaceHit& h = bh[i];
+      bOk[i] = h.tri >= 0 && !targetIndex.onBoundary(h) &&
+               normalsAgree(xNormals[i], hitNormal(targetNormals, ttris[static_cast<size_t>(h.tri)], h.bary), cosMax);
+      if (bOk[i]) bd.push_back(std::sqrt(h.dist2));
+    }
+    for (size_t j = 0; j < m && targetSide; ++j) {
+      const SurfaceHit& h = th[j];
+      tOk[j] = h.tri >= 0 && !baseIndex.onBoundary(h) &&
+               normalsAgree(targetNormals[j], hitNormal(xNormals, btris[static_cast<size_t>(h.tri)], h.bary), cosMax);
+    }
+    reject = std::max(4.0 * median(bd), 1e-3);
+    for (size_t i = 0; i < n; ++i)
+      if (bOk[i] && bh[i].dist2 > reject * reject) bOk[i] = 0;
+    for (size_t j = 0; j < m; ++j)
+      if (tOk[j] && th[j].dist2 > reject * reject) tOk[j] = 0;
+    matchSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - tM).count();
+  };
+
+  // Stage 1: one affine map for the whole base (12 unknowns), so that a face
+  // stretched along one axis is met before any local bending is asked for.
+  Eigen::Matrix3d affineLinear = Eigen::Matrix3d::Identity();
+  for (int it = 0; it < prm.affineIterations; ++it) {
+    findMatches(true);
+    Eigen::Matrix4d N = Eigen::Matrix4d::Zero();
+    Eigen::Matrix<double, 4, 3> r = Eigen::Matrix<double, 4, 3>::Zero();
+    auto add = [&](const Eigen::Vector4d& h, const Vec3& goal, double w) {
+      N += w * h * h.transpose();
+      r += w * h * goal.transpose();
+    };
+    auto hom = [](const Vec3& p) { return Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0); };
+    for (size_t i = 0; i < n; ++i)
+      if (bOk[i]) add(hom(B[i]), bh[i].point, 1.0);
+    for (size_t j = 0; j < m; ++j)
+      if (tOk[j]) {
+        const auto& t = btris[static_cast<size_t>(th[j].tri)];
+        const auto& l = th[j].bary;
+        add(hom(l[0] * B[t[0]] + l[1] * B[t[1]] + l[2] * B[t[2]]), T[j], targetWeight);
+      }
+    for (size_t k = 0; k < bIn.keyPoints.size(); ++k)
+      add(hom(B[static_cast<size_t>(bIn.keyPoints[k])]), T[static_cast<size_t>(tIn.keyPoints[k])],
+          prm.landmarkWeight);
+    const Eigen::Matrix<double, 4, 3> A = N.ldlt().solve(r);  // x' = A^T [x; 1]
+    affineLinear = A.topRows<3>().transpose();
+    const Vec3 shift = A.row(3).transpose();
+    for (size_t i = 0; i < n; ++i) X[i] = affineLinear * B[i] + shift;
+    report(progress, "registration", 0.2 * (it + 1) / prm.affineIterations);
+  }
+  const Points B0 = X;  // the affinely aligned base: rest of the non-rigid stage
+
+  // Stage 2: a displacement per vertex under a bending stiffness that
+  // loosens step by step. Every vertex has a data weight of 1 (its closest
+  // target point, or where it is now when that match was dropped), so the
+  // system matrix only changes with the stiffness: one factorization per step,
+  // back-substitutions for the iterations within it.
+  const SpMat K = bendingMatrix(n, btris);
+  Eigen::SimplicialLDLT<SpMat> solver;
+  const int steps = std::max(1, prm.stiffnessSteps);
+  const int total = steps * prm.iterationsPerStep;
+  for (int step = 0; step < steps; ++step) {
+    const double f = steps == 1 ? 1.0 : static_cast<double>(step) / (steps - 1);
+    const double alpha = prm.stiffnessStart * std::pow(prm.stiffnessEnd / prm.stiffnessStart, f);
+    const double beta = prm.landmarkWeight * std::pow(prm.stiffnessEnd / prm.stiffnessStart, prm.landmarkDecay * f);
+    const auto tA = std::chrono::steady_clock::now();
+    std::vector<double> w(n, 1.0);
+    for (int k : bIn.keyPoints) w[static_cast<size_t>(k)] += beta;
+    const bool useBoundary = !targetBoundary.empty() && prm.boundaryWeight > 0;
+    if (useBoundary)
+      for (size_t i = 0; i < n; ++i)
+        if (baseIndex.boundary()[i]) w[i] += prm.boundaryWeight;
+    SpMat H = alpha * K;
+    for (size_t i = 0; i < n; ++i) H.coeffRef(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) += w[i];
+    if (step == 0) solver.analyzePattern(H);
+    solver.factorize(H);
+    if (solver.info() != Eigen::Success) throw NumericalError("the registration system could not be factorized");
+    solveSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - tA).count();
+
+    for (int it = 0; it < prm.iterationsPerStep; ++it) {
+      report(progress, "registration", 0.2 + 0.8 * (step * prm.iterationsPerStep + it) / total);
+      findMatches(false);
+      Eigen::MatrixXd rhs(static_cast<Eigen::Index>(n), 3);
+      for (size_t i = 0; i < n; ++i)
+        rhs.row(static_cast<Eigen::Index>(i)) = ((bOk[i] ? bh[i].point : X[i]) - B0[i]).transpose();
+      for (size_t k = 0; k < bIn.keyPoints.size(); ++k) {
+        const auto i = static_cast<size_t>(bIn.keyPoints[k]);
+        rhs.row(static_cast<Eigen::Index>(i)) += beta * (T[static_cast<size_t>(tIn.keyPoints[k])] - B0[i]).transpose();
+      }
+      if (useBoundary)
+        for (size_t i = 0; i < n; ++i) {
+          if (!baseIndex.boundary()[i]) continue;
+          int id;
+          double d2;
+          const bool hit = targetBoundary.nearest(X[i], 1, &id, &d2) == 1 && d2 <= reject * reject;
+          const Vec3 goal = hit ? T[static_cast<size_t>(id)] : X[i];
+          rhs.row(static_cast<Eigen::Index>(i)) += prm.boundaryWeight * (goal - B0[i]).transpose();
+        }
+      const auto tS = std::chrono::steady_clock::now();
+      const Eigen::MatrixXd U = solver.solve(rhs);
+      for (size_t i = 0; i < n; ++i) X[i] = B0[i] + U.row(static_cast<Eigen::Index>(i)).transpose();
+      solveSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - tS).count();
+    }
+  }
+
+  // Each target vertex takes the base point the fit puts closest to it.
+  baseIndex.build(X);
+  out.targetToBase.vertex.resize(m);
+  out.targetToBase.weight.resize(m);
+  std::vector<double> res(m);
+  parallelFor(m, [&](size_t j) {
+    const SurfaceHit h = baseIndex.closest(T[j], tSide[j]);
+    out.targetToBase.vertex[j] = btris[static_cast<size_t>(h.tri)];
+    out.targetToBase.weight[j] = h.bary;
+    res[j] = std::sqrt(h.dist2);
+  }, 512);
+  double sum = 0;
+  for (double r : res) sum += r;
+  out.meanResidual = m ? sum / static_cast<double>(m) : 0;
+  out.linear = linearPart(B0, X, bOk) * affineLinear;
+  out.fittedBase = std::move(X);
+  out.seconds = {matchSeconds, solveSeconds};
+  report(progress, "registration", 1.0);
+  return out;
+}
+
+}  // namespace ft

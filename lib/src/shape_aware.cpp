@@ -1,0 +1,42 @@
+// Issue 7 step 3: how large the transferred motion is, along each axis.
+#include "facetransfer/registration.h"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+
+namespace ft {
+
+namespace {
+
+// The unit ratio a scale is closest to (in log terms), and how far off it is.
+double nearestUnitRatio(double s) {
+  static const double base[] = {1.0, 2.54, 1.0 / 2.54, 0.3048, 1.0 / 0.3048};
+  double best = s, bestErr = INFINITY;
+  for (double b : base)
+    for (int k = -3; k <= 3; ++k) {
+      const double u = b * std::pow(10.0, k);
+      const double err = std::abs(std::log(s / u));
+      if (err < bestErr) bestErr = err, best = u;
+    }
+  return bestErr < std::log(1.10) ? best : s;
+}
+
+}  // namespace
+
+Eigen::Matrix3d shapeAwareMotion(const Eigen::Matrix3d& M, double deadZone, double fullAt) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Vector3d sv = svd.singularValues();
+  if (!(sv.minCoeff() > 0)) return M;
+  const double scale = std::cbrt(sv.prod());
+  const double unit = nearestUnitRatio(scale);
+  Eigen::Vector3d kept;
+  for (int k = 0; k < 3; ++k) {
+    const double d = sv[k] / unit - 1;
+    const double ramp = std::clamp((std::abs(d) - deadZone) / std::max(fullAt - deadZone, 1e-9), 0.0, 1.0);
+    kept[k] = unit * (1 + d * ramp);
+  }
+  return svd.matrixU() * kept.asDiagonal() * svd.matrixV().transpose();
+}
+
+}  // namespace ft

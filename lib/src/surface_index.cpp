@@ -1,0 +1,88 @@
+#include "surface_index.h"
+
+#include <algorithm>
+#include <limits>
+#include <utility>
+
+namespace ft {
+
+std::vector<char> boundaryVertices(size_t vertexCount, const std::vector<std::array<int, 3>>& tris) {
+  // An edge used by exactly one triangle is a boundary edge.
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(tris.size() * 3);
+  for (const auto& t : tris)
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  std::vector<char> out(vertexCount, 0);
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i + 1;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 1) out[static_cast<size_t>(edges[i].first)] = out[static_cast<size_t>(edges[i].second)] = 1;
+    i = j;
+  }
+  return out;
+}
+
+SurfaceIndex::SurfaceIndex(const std::vector<std::array<int, 3>>& tris, std::vector<signed char> sides,
+                           size_t vertexCount)
+    : tris_(&tris), sides_(std::move(sides)), around_(vertexTriangles(vertexCount, tris)),
+      boundary_(boundaryVertices(vertexCount, tris)) {
+  if (sides_.size() != vertexCount) sides_.assign(vertexCount, NoSide);
+}
+
+void SurfaceIndex::build(const Points& positions) {
+  positions_ = &positions;
+  for (int e = 0; e < kSeamSideCount; ++e) {
+    Points pts;
+    std::vector<int> ids;
+    pts.reserve(positions.size());
+    ids.reserve(positions.size());
+    for (size_t v = 0; v < positions.size(); ++v) {
+      if (around_.start[v] == around_.start[v + 1]) continue;  // not on any triangle
+      if (e != NoSide && sides_[v] == e) continue;
+      pts.push_back(positions[v]);
+      ids.push_back(static_cast<int>(v));
+    }
+    trees_[static_cast<size_t>(e)] = std::make_unique<PointTree>(std::move(pts), std::move(ids));
+  }
+}
+
+SurfaceHit SurfaceIndex::closest(const Vec3& p, int side) const {
+  const int excluded = oppositeSide(side);
+  const PointTree& tree = *trees_[static_cast<size_t>(excluded)];
+  const Points& x = *positions_;
+  // On a face mesh the closest surface point lies on a triangle around one of
+  // the few nearest vertices.
+  constexpr size_t K = 6;
+  int ids[K];
+  double d2[K];
+  const size_t found = tree.nearest(p, K, ids, d2);
+  SurfaceHit best;
+  best.dist2 = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < found; ++k)
+    for (int i = around_.start[ids[k]]; i < around_.start[ids[k] + 1]; ++i) {
+      const int ti = around_.tri[i];
+      const auto& t = (*tris_)[static_cast<size_t>(ti)];
+      if (excluded != NoSide &&
+          (sides_[t[0]] == excluded || sides_[t[1]] == excluded || sides_[t[2]] == excluded))
+        continue;
+      const auto w = closestOnTriangle(p, x[t[0]], x[t[1]], x[t[2]]);
+      const Vec3 q = w[0] * x[t[0]] + w[1] * x[t[1]] + w[2] * x[t[2]];
+      const double d = (q - p).squaredNorm();
+      if (d < best.dist2) best = {ti, w, q, d};
+    }
+  return best;
+}
+
+bool SurfaceIndex::onBoundary(const SurfaceHit& h) const {
+  if (h.tri < 0) return false;
+  const auto& t = (*tris_)[static_cast<size_t>(h.tri)];
+  for (int k = 0; k < 3; ++k)
+    if (h.bary[k] > 1e-9 && !boundary_[static_cast<size_t>(t[k])]) return false;
+  return true;
+}
+
+}  // namespace ft

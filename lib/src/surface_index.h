@@ -1,0 +1,58 @@
+// Closest points on a triangle surface that respect the seams of the face
+// (internal). A query made from one side of the mouth or an eye opening never
+// lands on the other side, however close the two lips or lids are.
+#pragma once
+#include "facetransfer/mesh.h"
+#include "facetransfer/registration.h"
+#include "kdtree.h"
+
+#include <array>
+#include <memory>
+#include <vector>
+
+namespace ft {
+
+/// The side a point of `side` must never match (NoSide for none).
+inline int oppositeSide(int side) {
+  if (side == NoSide) return NoSide;
+  return side % 2 == 1 ? side + 1 : side - 1;
+}
+
+/// 1 for vertices on an edge that only one triangle uses.
+std::vector<char> boundaryVertices(size_t vertexCount, const std::vector<std::array<int, 3>>& tris);
+
+struct SurfaceHit {
+  int tri = -1;
+  std::array<double, 3> bary{1, 0, 0};
+  Vec3 point = Vec3::Zero();
+  double dist2 = 0;
+};
+
+class SurfaceIndex {
+public:
+  SurfaceIndex(const std::vector<std::array<int, 3>>& tris, std::vector<signed char> sides,
+               size_t vertexCount);
+  /// (Re)indexes the surface at these vertex positions; topology is kept.
+  void build(const Points& positions);
+
+  /// The closest surface point to p allowed for a query from `side`.
+  SurfaceHit closest(const Vec3& p, int side) const;
+
+  const std::vector<std::array<int, 3>>& tris() const { return *tris_; }
+  /// True for vertices on a boundary edge (mouth, eyes, neck cut).
+  const std::vector<char>& boundary() const { return boundary_; }
+  /// A hit lying on the surface's boundary: every vertex it weights is on one.
+  bool onBoundary(const SurfaceHit& h) const;
+  const std::vector<signed char>& sides() const { return sides_; }
+
+private:
+  const std::vector<std::array<int, 3>>* tris_;
+  std::vector<signed char> sides_;
+  VertexTriangles around_;
+  std::vector<char> boundary_;
+  const Points* positions_ = nullptr;
+  /// trees_[e]: every vertex except those of side e (trees_[0]: all of them).
+  std::array<std::unique_ptr<PointTree>, kSeamSideCount> trees_;
+};
+
+}  // namespace ft
