@@ -19,7 +19,11 @@ if(FACETRANSFER_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The version shown by --version: the project's, plus git describe when built from git.
+# The one version string: --version, the app's About box and the Debian
+# package all show it. The project's version, plus git describe when built
+# from git, with describe's hyphens turned into dots: a hyphen in a Debian
+# version would start a Debian revision ("0.1.0+gabc1234.dirty", not
+# "0.1.0+gabc1234-dirty").
 set(FACETRANSFER_VERSION_STRING ${PROJECT_VERSION})
 find_package(Git QUIET)
 if(GIT_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/.git)
@@ -27,6 +31,7 @@ if(GIT_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/.git)
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE FT_GIT_DESCRIBE
     OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
   if(FT_GIT_DESCRIBE)
+    string(REPLACE "-" "." FT_GIT_DESCRIBE "${FT_GIT_DESCRIBE}")
     set(FACETRANSFER_VERSION_STRING "${PROJECT_VERSION}+g${FT_GIT_DESCRIBE}")
   endif()
 endif()
