@@ -35,6 +35,9 @@ if(GIT_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/.git)
     set(FACETRANSFER_VERSION_STRING "${PROJECT_VERSION}+g${FT_GIT_DESCRIBE}")
   endif()
 endif()
+# Names the .desktop entry, the AppStream component and the icon. Not reverse
+# DNS because the project has no domain yet (appstreamcli warns about that).
+set(FACETRANSFER_APP_ID facetransfer)
 
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)

@@ -10,6 +10,7 @@ set(CMAKE_AUTORCC ON)
 
 add_library(facetransfer_gui STATIC
   commands.cpp
+  data_dir.cpp
   export.cpp
   landmark_panel.cpp
   main_window.cpp
@@ -28,5 +29,13 @@ set_target_properties(facetransfer_gui PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_executable(FaceTransfer main.cpp)
 target_compile_options(FaceTransfer PRIVATE -Wall -Wextra)
 target_link_libraries(FaceTransfer PRIVATE facetransfer_gui)
+# On main.cpp only, so a new git hash rebuilds one file, not the whole GUI.
+target_compile_definitions(FaceTransfer PRIVATE FACETRANSFER_VERSION="${FACETRANSFER_VERSION_STRING}"
+  FACETRANSFER_APP_ID="${FACETRANSFER_APP_ID}")
 # Without the autoinit the VTK factories are empty and the app segfaults.
 vtk_module_autoinit(TARGETS facetransfer_gui FaceTransfer MODULES ${VTK_LIBRARIES})
+
+# The build tree mirrors the installed layout (bin/ beside share/facetransfer/)
+# so data_dir.cpp finds the demo the same way in both.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share)
+file(CREATE_LINK ${CMAKE_SOURCE_DIR}/data ${CMAKE_BINARY_DIR}/share/facetransfer SYMBOLIC)

@@ -2,6 +2,7 @@
 #include "main_window.h"
 
 #include <QApplication>
+#include <QIcon>
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <QVTKOpenGLNativeWidget.h>
@@ -12,6 +13,12 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setOrganizationName(QStringLiteral("FaceTransfer"));
   QApplication::setApplicationName(QStringLiteral("FaceTransfer"));
+  QApplication::setApplicationVersion(QStringLiteral(FACETRANSFER_VERSION));
+  // Lets the desktop match the window to its .desktop entry (and icon).
+  QApplication::setDesktopFileName(QStringLiteral(FACETRANSFER_APP_ID));
+  // The installed theme icon when there is one, the compiled-in SVG otherwise.
+  QApplication::setWindowIcon(QIcon::fromTheme(QStringLiteral(FACETRANSFER_APP_ID),
+                                               QIcon(QStringLiteral(":/icons/facetransfer.svg"))));
   ftgui::MainWindow w;
   w.show();
   const QStringList args = QApplication::arguments();

@@ -1,6 +1,7 @@
 #include "main_window.h"
 
 #include "commands.h"
+#include "data_dir.h"
 #include "export.h"
 #include "landmark_panel.h"
 #include "timeline_widget.h"
@@ -15,6 +16,7 @@
 #include <QCheckBox>
 #include <QCloseEvent>
 #include <QComboBox>
+#include <QCryptographicHash>
 #include <QDateTime>
 #include <QDir>
 #include <QDockWidget>
@@ -45,6 +47,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <vtkVersion.h>
 
 namespace ftgui {
 
@@ -373,8 +376,7 @@ void MainWindow::buildMenus() {
   recentMenu_ = file->addMenu(tr("Open &recent"));
   rebuildRecentMenu();
   file->addAction(tr("&Save project"), this, [this] {
-    QString f = project_.projectFile();
-    if (f.isEmpty()) f = QFileDialog::getSaveFileName(this, tr("Save project"), QString(), tr(kProjectFilter));
+    const QString f = saveDestination();
     if (!f.isEmpty()) saveProject(f);
   }, QKeySequence::Save);
   file->addAction(tr("Save project &as…"), this, [this] {
@@ -490,6 +492,26 @@ void MainWindow::buildMenus() {
   viewMenu->addSeparator();
   for (QAction* a : {regionsAction_, pickAction_}) tb->addAction(a), viewMenu->addAction(a);
   viewMenu->addAction(playAction);
+
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  QAction* demo = help->addAction(tr("Open &demo project"), this, [this] {
+    if (maybeSave()) openDemoProject();
+  });
+  demo->setEnabled(!demoProject().isEmpty());
+  help->addSeparator();
+  help->addAction(tr("&About FaceTransfer"), this, [this] {
+    QMessageBox::about(this, tr("About FaceTransfer"), aboutText());
+  });
+}
+
+QString MainWindow::aboutText() const {
+  const QString version = QCoreApplication::applicationVersion();
+  return tr("<h3>FaceTransfer %1</h3>"
+            "<p>Carries facial expressions and animations from a base face model to any target face mesh, "
+            "whatever its topology.</p>"
+            "<p>Built with Qt %2 and VTK %3.</p>")
+      .arg(version.isEmpty() ? tr("(version unknown)") : version.toHtmlEscaped(),
+           QString::fromLatin1(qVersion()), QString::fromLatin1(vtkVersion::GetVTKVersion()));
 }
 
 // === Messages, title, recent files
@@ -513,9 +535,16 @@ bool MainWindow::maybeSave() {
                                       QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
   if (r == QMessageBox::Cancel) return false;
   if (r == QMessageBox::Discard) return true;
-  QString f = project_.projectFile();
-  if (f.isEmpty()) f = QFileDialog::getSaveFileName(this, tr("Save project"), QString(), tr(kProjectFilter));
+  const QString f = saveDestination();
   return !f.isEmpty() && saveProject(f);
+}
+
+QString MainWindow::saveDestination() {
+  const QString f = project_.projectFile();
+  // A shipped project (the installed demo) is never written over: as a user
+  // it would fail, as root it would change a file the package owns.
+  if (!f.isEmpty() && !isShippedFile(f)) return f;
+  return QFileDialog::getSaveFileName(this, tr("Save project"), QString(), tr(kProjectFilter));
 }
 
 void MainWindow::addRecent(const QString& file) {
@@ -612,13 +641,26 @@ bool MainWindow::openProject(const QString& file) {
   return true;
 }
 
+bool MainWindow::openDemoProject() {
+  const QString f = demoProject();
+  if (f.isEmpty()) {
+    showError(tr("Cannot open the demo project"), tr("No demo project was installed with this copy of FaceTransfer"));
+    return false;
+  }
+  return openProject(f);
+}
+
 bool MainWindow::saveProject(const QString& file) {
+  // Saving the demo under a new name must not orphan its autosave in the
+  // user's data folder.
+  const QString previousAutosave = autosavePath();
   try {
     project_.save(file);
   } catch (const std::exception& e) {
     showError(tr("Cannot save the project"), QString::fromStdString(e.what()));
     return false;
   }
+  QFile::remove(previousAutosave);
   QFile::remove(QFileInfo(file).absoluteFilePath() + QStringLiteral(".autosave"));
   addRecent(project_.projectFile());
   updateTitle();
@@ -958,9 +1000,16 @@ void MainWindow::tick() {
 // === Autosave
 
 QString MainWindow::autosavePath() const {
-  if (!project_.projectFile().isEmpty()) return project_.projectFile() + QStringLiteral(".autosave");
+  const QString p = project_.projectFile();
+  if (!p.isEmpty() && !isShippedFile(p) && QFileInfo(QFileInfo(p).absolutePath()).isWritable())
+    return p + QStringLiteral(".autosave");
+  // No project file, or one in a folder we must not write to (the installed
+  // demo): the user's data folder, keyed by the project's path so two such
+  // projects do not share one autosave.
   const QString dir = QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation);
-  return QDir(dir).filePath(QStringLiteral("untitled.ftproj.autosave"));
+  if (p.isEmpty()) return QDir(dir).filePath(QStringLiteral("untitled.ftproj.autosave"));
+  const QByteArray key = QCryptographicHash::hash(p.toUtf8(), QCryptographicHash::Sha1).toHex().left(12);
+  return QDir(dir).filePath(QStringLiteral("%1.%2.autosave").arg(QFileInfo(p).fileName(), QString::fromLatin1(key)));
 }
 
 bool MainWindow::autosaveNow() {

@@ -56,6 +56,12 @@ public:
   bool openProject(const QString& file);
   bool saveProject(const QString& file);
   bool importLandmarks(Model m, const QString& file);
+  /// Opens the demo project shipped in dataDir(); false when it is absent.
+  bool openDemoProject();
+
+  /// The Help > About text: name, QCoreApplication::applicationVersion()
+  /// (main() sets it to the build's version string), Qt and VTK versions.
+  QString aboutText() const;
 
   // === Setup
   void startSetup();
@@ -99,6 +105,7 @@ private:
   QWidget* buildTimelinePanel();
   void showError(const QString& title, const QString& text);
   bool maybeSave();
+  QString saveDestination();
   void addRecent(const QString& file);
   void rebuildRecentMenu();
   void updateTitle();

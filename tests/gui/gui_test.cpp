@@ -2,6 +2,7 @@
 // load, pick (API and a simulated click), undo, setup, timeline, export,
 // project round trip, autosave recovery and one rendering baseline.
 #include "commands.h"
+#include "data_dir.h"
 #include "export.h"
 #include "gui_test_support.h"
 #include "landmark_panel.h"
@@ -36,6 +37,8 @@ private slots:
   void projectRoundTrip();
   void autosaveRecovery();
   void sideBySideImage();
+  void aboutShowsVersion();
+  void demoProjectFromBuildTree();
   void cleanupTestCase();
 
 private:
@@ -300,6 +303,32 @@ void GuiTest::sideBySideImage() {
   QVERIFY2(mad < 3.0, qPrintable(QString("mean absolute difference %1 >= 3").arg(mad)));
 }
 
+void GuiTest::aboutShowsVersion() {
+  // main() sets the application version to the build's version string.
+  QVERIFY2(w_->aboutText().contains(QCoreApplication::applicationVersion()), qPrintable(w_->aboutText()));
+  QVERIFY(w_->aboutText().contains(QString::fromLatin1(qVersion())));
+}
+
+void GuiTest::demoProjectFromBuildTree() {
+  // <build>/bin/../share/facetransfer leads to the source's data/, as
+  // /usr/bin/../share/facetransfer does when installed.
+  const QString demo = demoProject();
+  QVERIFY2(!demo.isEmpty(), qPrintable(QCoreApplication::applicationDirPath()));
+  QCOMPARE(QFileInfo(demo).canonicalFilePath(),
+           QFileInfo(QStringLiteral(FT_SOURCE_DIR "/data/demo.ftproj")).canonicalFilePath());
+  QVERIFY(isShippedFile(QStringLiteral(FT_SOURCE_DIR "/data/demo/base/neutral.obj")));
+  QVERIFY(!isShippedFile(tmp_.filePath("mine.ftproj")));
+  MainWindow m;
+  m.setPromptsEnabled(false);
+  QVERIFY(m.openDemoProject());
+  QVERIFY(m.project()->base() && m.project()->target());
+  // Its autosave goes to the user's data folder, never beside the shipped file.
+  const QString autosave = m.autosavePath();
+  QVERIFY2(autosave.startsWith(QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation)),
+           qPrintable(autosave));
+  QVERIFY(!isShippedFile(autosave));
+}
+
 void GuiTest::cleanupTestCase() {
   delete w_;
   w_ = nullptr;
@@ -311,6 +340,7 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setOrganizationName(QStringLiteral("FaceTransferTest"));
   QApplication::setApplicationName(QStringLiteral("FaceTransferTest"));
+  QApplication::setApplicationVersion(QStringLiteral("0.0.0+gtest"));
   GuiTest t;
   return QTest::qExec(&t, argc, argv);
 }
