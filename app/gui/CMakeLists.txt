@@ -35,6 +35,8 @@ target_compile_definitions(FaceTransfer PRIVATE FACETRANSFER_VERSION="${FACETRAN
 # Without the autoinit the VTK factories are empty and the app segfaults.
 vtk_module_autoinit(TARGETS facetransfer_gui FaceTransfer MODULES ${VTK_LIBRARIES})
 
+install(TARGETS FaceTransfer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 # The build tree mirrors the installed layout (bin/ beside share/facetransfer/)
 # so data_dir.cpp finds the demo the same way in both.
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share)
