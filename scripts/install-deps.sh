@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages FaceTransfer builds and tests with, only
 # those missing (run as root). Used by demo.sh and test.sh. help2man and
-# rsvg-convert make the man page and icons at build time.
+# rsvg-convert make the man page and icons at build time; the last line is for
+# packaging/test-package.sh (cpack's dpkg-shlibdeps, lintian, validators, xwininfo).
 set -euo pipefail
 pkgs=(cmake g++ ninja-build pkg-config libvtk9-dev libvtk9-qt-dev qtbase5-dev libqt5svg5-dev
       libopenmesh-dev libcgal-dev libnanoflann-dev libgtest-dev libtinygltf-dev nlohmann-json3-dev
       libeigen3-dev libcli11-dev xvfb xauth libgl1-mesa-dri imagemagick
-      help2man librsvg2-bin)
+      help2man librsvg2-bin
+      dpkg-dev file lintian desktop-file-utils appstream shared-mime-info x11-utils)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
