@@ -9,6 +9,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+include(GNUInstallDirs)
 
 option(FACETRANSFER_BUILD_GUI "Build the Qt/VTK desktop app" ON)
 option(FACETRANSFER_BUILD_TESTS "Build the tests" ON)
@@ -19,7 +20,11 @@ if(FACETRANSFER_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The version shown by --version: the project's, plus git describe when built from git.
+# The one version string: --version, the app's About box and the Debian
+# package all show it. The project's version, plus git describe when built
+# from git, with describe's hyphens turned into dots: a hyphen in a Debian
+# version would start a Debian revision ("0.1.0+gabc1234.dirty", not
+# "0.1.0+gabc1234-dirty").
 set(FACETRANSFER_VERSION_STRING ${PROJECT_VERSION})
 find_package(Git QUIET)
 if(GIT_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/.git)
@@ -27,9 +32,13 @@ if(GIT_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/.git)
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE FT_GIT_DESCRIBE
     OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
   if(FT_GIT_DESCRIBE)
+    string(REPLACE "-" "." FT_GIT_DESCRIBE "${FT_GIT_DESCRIBE}")
     set(FACETRANSFER_VERSION_STRING "${PROJECT_VERSION}+g${FT_GIT_DESCRIBE}")
   endif()
 endif()
+# Names the .desktop entry, the AppStream component and the icon. Not reverse
+# DNS because the project has no domain yet (appstreamcli warns about that).
+set(FACETRANSFER_APP_ID facetransfer)
 
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)
@@ -48,3 +57,4 @@ if(FACETRANSFER_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(packaging)
