@@ -1,0 +1,172 @@
+// The registration method (issue 7): seams, the motion sizing rule, and the
+// dense correspondence on a synthetic pair whose true correspondence is known.
+#include "facetransfer/registration.h"
+#include "facetransfer/transfer.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace ft;
+
+namespace {
+
+Eigen::Matrix3d rotation(double yawDeg, double pitchDeg) {
+  return (Eigen::AngleAxisd(yawDeg * M_PI / 180, Vec3::UnitY()) *
+          Eigen::AngleAxisd(pitchDeg * M_PI / 180, Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
+// A smooth, non-affine change of shape, small enough for one identity to
+// another: the "target" is the base surface pushed through it.
+Vec3 warp(const Vec3& p) {
+  return p + Vec3(0.03 * std::sin(M_PI * p.y()), 0.04 * p.x() * p.x(), 0.03 * std::cos(2 * p.x()));
+}
+
+struct SlitPair {
+  int nx = 30, ny = 36, tx = 23, ty = 27;
+  Landmarks bl, tl;
+  Mesh base = test::slitFace(nx, ny, &bl);
+  Mesh flatTarget = test::slitFace(tx, ty, &tl);  // before the warp: the true correspondence
+  Mesh target = [this] {
+    Mesh t = flatTarget;
+    for (Vec3& p : t.positions) p = warp(p);
+    return t;
+  }();
+  // Vertices of the lip rows, by side: the slit's upper copies come first in
+  // the grid, the lower copies are appended after it.
+  static std::vector<char> lowerLip(const Mesh& m, int nx, int ny) {
+    std::vector<char> s(m.vertexCount(), 0);
+    for (size_t v = static_cast<size_t>((nx + 1) * (ny + 1)); v < s.size(); ++v) s[v] = 1;
+    return s;
+  }
+  static std::vector<char> upperLip(const Mesh& m, int nx, int ny) {
+    std::vector<char> s(m.vertexCount(), 0);
+    const int row = static_cast<int>(std::lround(0.4 / 1.2 * ny));
+    for (int i = 0; i <= nx; ++i) {
+      const double x = double(i) / nx;
+      if (x > 0.3 && x < 0.7) s[static_cast<size_t>(row * (nx + 1) + i)] = 1;
+    }
+    return s;
+  }
+};
+
+Settings registration() {
+  Settings s;
+  s.method = Method::Registration;
+  return s;
+}
+
+}  // namespace
+
+TEST(SeamSides, LipAndLidRegionsGetOppositeSides) {
+  Regions r;
+  r.label = {lm::UpperLip, lm::LowerLip, lm::UpperRightEyelid, lm::LowerRightEyelid, lm::UpperLeftEyelid,
+             lm::LowerLeftEyelid, lm::NoseTip, -1};
+  const auto s = seamSides(r);
+  EXPECT_EQ(s, (std::vector<signed char>{UpperLipSide, LowerLipSide, UpperRightLidSide, LowerRightLidSide,
+                                         UpperLeftLidSide, LowerLeftLidSide, NoSide, NoSide}));
+}
+
+TEST(ShapeAwareMotion, SameSizeFacesKeepTheBaseMotionInTheirUnits) {
+  // 10x (cm -> mm), rotated, and 3% wider / 2% shorter than the base: an
+  // identity difference, not a stretch, so the motion is just rotated and x10.
+  const Eigen::Matrix3d R = rotation(25, 10);
+  const Eigen::Matrix3d M = 10 * R * Eigen::Vector3d(1.03, 0.98, 1.01).asDiagonal();
+  EXPECT_TRUE(shapeAwareMotion(M).isApprox(10 * R, 1e-9)) << shapeAwareMotion(M);
+}
+
+TEST(ShapeAwareMotion, ClearStretchesAreCarriedOverWhole) {
+  const Eigen::Matrix3d R = rotation(-30, 5);
+  const Eigen::Matrix3d S = R * Eigen::Vector3d(1.0, 1.25, 1.0).asDiagonal() * R.transpose();
+  EXPECT_TRUE(shapeAwareMotion(S).isApprox(S, 1e-9)) << shapeAwareMotion(S);
+  // Between the dead zone and full carry-over the stretch is ramped.
+  const Eigen::Matrix3d half = Eigen::Vector3d(1.0, 1.09, 1.0).asDiagonal();
+  EXPECT_NEAR(shapeAwareMotion(half)(1, 1), 1.045, 1e-9);
+}
+
+TEST(ShapeAwareMotion, AScaleThatIsNoUnitRatioIsKept) {
+  const Eigen::Matrix3d M = 7.3 * Eigen::Matrix3d::Identity();
+  EXPECT_TRUE(shapeAwareMotion(M).isApprox(M, 1e-9));
+}
+
+// Mean distance from each target vertex's base point to the true one.
+double correspondenceError(const SlitPair& p, const Correspondence& c) {
+  double sum = 0;
+  for (size_t v = 0; v < c.size(); ++v) {
+    Vec3 q = Vec3::Zero();
+    for (int k = 0; k < 3; ++k) q += c.weight[v][k] * p.base.positions[static_cast<size_t>(c.vertex[v][k])];
+    sum += (q - p.flatTarget.positions[v]).norm();
+  }
+  return sum / static_cast<double>(c.size());
+}
+
+TEST(Registration, RecoversTheTrueCorrespondenceBetterThanRegionMatching) {
+  const SlitPair p;
+  const TransferSetup reg(p.base, p.bl, p.target, p.tl, registration());
+  const TransferSetup vertex(p.base, p.bl, p.target, p.tl, Settings{});
+  ASSERT_EQ(reg.correspondence().size(), p.target.vertexCount());
+  const double r = correspondenceError(p, reg.correspondence());
+  const double v = correspondenceError(p, vertex.correspondence());
+  // The sheet is 1.2 tall and flat enough that only its border and the
+  // landmarks pin it along the surface; the warp moves points by up to 0.05.
+  EXPECT_LT(r, 0.03);
+  EXPECT_LT(r, 0.8 * v) << "registration " << r << ", region matching " << v;
+}
+
+TEST(Registration, NeverMatchesALipToTheOtherLip) {
+  const SlitPair p;
+  const TransferSetup setup(p.base, p.bl, p.target, p.tl, registration());
+  const auto tUpper = SlitPair::upperLip(p.target, p.tx, p.ty), tLower = SlitPair::lowerLip(p.target, p.tx, p.ty);
+  const auto bUpper = SlitPair::upperLip(p.base, p.nx, p.ny), bLower = SlitPair::lowerLip(p.base, p.nx, p.ny);
+  const Correspondence& c = setup.correspondence();
+  int checked = 0;
+  for (size_t v = 0; v < c.size(); ++v) {
+    if (!tUpper[v] && !tLower[v]) continue;
+    ++checked;
+    for (int k = 0; k < 3; ++k) {
+      if (c.weight[v][k] <= 0) continue;
+      const auto b = static_cast<size_t>(c.vertex[v][k]);
+      if (tUpper[v]) {
+        EXPECT_FALSE(bLower[b]) << "upper-lip target vertex " << v << " on the lower lip";
+      } else {
+        EXPECT_FALSE(bUpper[b]) << "lower-lip target vertex " << v << " on the upper lip";
+      }
+    }
+  }
+  EXPECT_GT(checked, 10);
+}
+
+TEST(Registration, CarriesASmoothMotionOntoTheTarget) {
+  const SlitPair p;
+  const TransferSetup setup(p.base, p.bl, p.target, p.tl, registration());
+  auto motion = [](const Vec3& q) { return Vec3(0.02 * q.y(), 0.05 * std::sin(3 * q.x()), 0.01); };
+  Points d(p.base.vertexCount());
+  for (size_t v = 0; v < d.size(); ++v) d[v] = motion(p.base.positions[v]);
+  const Points out = setup.transferDisplacement(d);
+  double err = 0, mag = 0;
+  for (size_t v = 0; v < out.size(); ++v) {
+    const Vec3 truth = motion(p.flatTarget.positions[v]);
+    err += (out[v] - truth).norm();
+    mag += truth.norm();
+  }
+  EXPECT_LT(err / mag, 0.08);
+}
+
+TEST(Registration, ResultDoesNotDependOnTheTargetsVertexOrder) {
+  const SlitPair p;
+  const auto perm = test::permutation(p.target.vertexCount(), 11);
+  const Mesh shuffled = test::permuted(p.target, perm);
+  Landmarks sl = p.tl;
+  for (int& v : sl.vertex) v = perm[static_cast<size_t>(v)];
+  sl.forehead = perm[static_cast<size_t>(sl.forehead)];
+  sl.chin = perm[static_cast<size_t>(sl.chin)];
+  Points d(p.base.vertexCount());
+  for (size_t v = 0; v < d.size(); ++v) d[v] = Vec3(0, 0.03 * p.base.positions[v].x(), 0);
+  const Points a = TransferSetup(p.base, p.bl, p.target, p.tl, registration()).transferDisplacement(d);
+  const Points b = TransferSetup(p.base, p.bl, shuffled, sl, registration()).transferDisplacement(d);
+  double worst = 0;
+  for (size_t v = 0; v < a.size(); ++v) worst = std::max(worst, (a[v] - b[static_cast<size_t>(perm[v])]).norm());
+  EXPECT_LT(worst, 1e-3);
+}
