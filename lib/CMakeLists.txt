@@ -11,6 +11,7 @@ add_library(facetransfer_core STATIC
   src/mesh_io.cpp
   src/normalize.cpp
   src/obj_io.cpp
+  src/obj_sequence.cpp
   src/point_cache.cpp
   src/progress.cpp
   src/regions.cpp

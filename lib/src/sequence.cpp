@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -46,16 +47,60 @@ std::vector<Points> transferPoses(const TransferSetup& setup, const BaseModel& b
   return out;
 }
 
+KeyBlend keyBlendAt(const std::vector<double>& times, double t, bool step) {
+  KeyBlend b;
+  if (times.empty() || !(t > times.front())) return b;  // also NaN: the first key
+  if (t >= times.back()) {
+    b.k0 = b.k1 = times.size() - 1;
+    return b;
+  }
+  // The last key at or before t.
+  const size_t k = static_cast<size_t>(std::upper_bound(times.begin(), times.end(), t) - times.begin()) - 1;
+  b.k0 = k;
+  b.k1 = step ? k : k + 1;
+  if (!step) b.alpha = (t - times[k]) / (times[k + 1] - times[k]);
+  return b;
+}
+
+std::vector<double> weightsAt(const WeightTrack& track, double t) {
+  if (track.weights.empty()) return {};
+  const KeyBlend b = keyBlendAt(track.times, t, track.step);
+  std::vector<double> w = track.weights[b.k0];
+  if (b.alpha > 0)
+    for (size_t j = 0; j < w.size(); ++j) w[j] += b.alpha * (track.weights[b.k1][j] - w[j]);
+  return w;
+}
+
+std::vector<double> frameTimes(double duration, double fps) {
+  if (!(fps > 0)) fps = 30;
+  const size_t frames = static_cast<size_t>(std::llround(std::max(0.0, duration) * fps)) + 1;
+  std::vector<double> t(frames);
+  for (size_t f = 0; f < frames; ++f) t[f] = static_cast<double>(f) / fps;
+  return t;
+}
+
+Points transferVertexKey(const TransferSetup& setup, const Sequence& seq, size_t k) {
+  if (k >= seq.positions.size()) throw InputError(seq.name, "the sequence has no vertex key " + std::to_string(k));
+  // METHOD.md §2: displacements from the neutral, which is the first frame
+  // unless the sequence names its rest shape.
+  const Points& rest = seq.rest.empty() ? seq.positions.front() : seq.rest;
+  const Points& key = seq.positions[k];
+  if (key.size() != rest.size())
+    throw InputError(seq.name, "key " + std::to_string(k) + " has " + std::to_string(key.size()) +
+                                   " vertices, the rest shape " + std::to_string(rest.size()));
+  Points d(rest.size());
+  for (size_t v = 0; v < d.size(); ++v) d[v] = key[v] - rest[v];
+  return setup.transferDisplacement(d);
+}
+
 std::vector<Points> transferVertexSequence(const TransferSetup& setup, const Sequence& seq,
                                            const ProgressFn& progress) {
   if (seq.positions.empty()) throw InputError(seq.name, "the sequence has no vertex keys");
   std::vector<Points> out;
-  const Points& first = seq.positions.front();  // METHOD.md §2: the first frame is the neutral
-  Points d(first.size());
+  out.reserve(seq.positions.size());
   for (size_t k = 0; k < seq.positions.size(); ++k) {
     report(progress, "transfer keys", k / double(seq.positions.size()));
-    for (size_t v = 0; v < d.size(); ++v) d[v] = seq.positions[k][v] - first[v];
-    out.push_back(setup.transferDisplacement(d));
+    out.push_back(transferVertexKey(setup, seq, k));
   }
   return out;
 }

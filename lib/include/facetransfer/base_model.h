@@ -21,6 +21,10 @@ struct Sequence {
   std::vector<double> times;                ///< seconds, increasing
   std::vector<std::vector<double>> weights;  ///< [key][pose], if weight-driven
   std::vector<Points> positions;             ///< [key][vertex], if vertex-driven
+  /// Vertex-driven only: the rest shape the keys move away from. Empty means
+  /// key 0 (a glTF-style sequence); an OBJ sequence uses the base neutral, so
+  /// that its first frame may already be an expression.
+  Points rest;
   enum class Interpolation { Linear, Step, CubicSpline } interpolation = Interpolation::Linear;
   bool weightDriven() const { return !weights.empty(); }
 };

@@ -33,10 +33,28 @@ void evaluateFrame(const Points& neutral, const std::vector<Points>& poses,
 std::vector<Points> transferPoses(const TransferSetup& setup, const BaseModel& base,
                                   const ProgressFn& progress = {});
 
+/// Where time t falls among increasing key times: the frame there is
+/// (1 - alpha) * key k0 + alpha * key k1. Before the first key it is key 0,
+/// after the last the last key; with `step`, each key holds until the next.
+struct KeyBlend {
+  size_t k0 = 0, k1 = 0;
+  double alpha = 0;
+};
+KeyBlend keyBlendAt(const std::vector<double>& times, double t, bool step);
+
+/// The track's weights at time t, interpolated as keyBlendAt says.
+std::vector<double> weightsAt(const WeightTrack& track, double t);
+
+/// Frame times 0, 1/fps, 2/fps, ..., round(duration * fps) / fps.
+std::vector<double> frameTimes(double duration, double fps);
+
 /// A vertex-driven base sequence on the target: key k's displacement from
-/// key 0, transferred (one entry per key).
+/// the rest (seq.rest, else key 0), transferred (one entry per key).
 std::vector<Points> transferVertexSequence(const TransferSetup& setup, const Sequence& seq,
                                            const ProgressFn& progress = {});
+
+/// Key k alone, as in transferVertexSequence: for streaming long sequences.
+Points transferVertexKey(const TransferSetup& setup, const Sequence& seq, size_t k);
 
 struct ObjSequenceOptions {
   std::string name = "frame";  ///< files are <name>_<frame>.obj
