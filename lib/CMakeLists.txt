@@ -6,6 +6,7 @@ add_library(facetransfer_core STATIC
   src/eval.cpp
   src/gltf_io.cpp
   src/landmarks.cpp
+  src/livelink.cpp
   src/matching.cpp
   src/mesh.cpp
   src/mesh_io.cpp
