@@ -800,7 +800,7 @@ BaseModel readGltfBase(const std::string& path) {
 
 void writeGltf(const std::string& path, const Mesh& mesh, const Points& neutral,
                const std::vector<std::string>& targetNames, const std::vector<Points>& targets,
-               const WeightsAnimation* animation) {
+               const WeightsAnimation* animation, const GltfWriteOptions& options) {
   const std::string ext = extensionOf(path);
   if (ext != "glb" && ext != "gltf")
     throw InputError(path, "unknown glTF extension '." + ext + "' (use .glb or .gltf)");
@@ -836,8 +836,9 @@ void writeGltf(const std::string& path, const Mesh& mesh, const Points& neutral,
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   prim.attributes["POSITION"] =
       b.floats(packVec3(neutral, path, "neutral position"), TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
-  prim.attributes["NORMAL"] = b.floats(packVec3(vertexNormals(neutral, tri.tris), path, "normal"),
-                                       TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  const Points restNormals = vertexNormals(neutral, tri.tris);
+  prim.attributes["NORMAL"] =
+      b.floats(packVec3(restNormals, path, "normal"), TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
   if (mesh.hasUV()) {
     // glTF has one UV per vertex; the mesh has one per corner. Each vertex
     // takes the UV of its first corner, so a UV seam (a vertex with two UVs)
@@ -868,9 +869,23 @@ void writeGltf(const std::string& path, const Mesh& mesh, const Points& neutral,
       for (int v : t) idx.push_back(static_cast<uint32_t>(v));
     prim.indices = b.indices(idx, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
   }
-  for (size_t k = 0; k < targets.size(); ++k)
-    prim.targets.push_back({{"POSITION", b.floats(packVec3(targets[k], path, "target '" + targetNames[k] + "'"),
-                                                  TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true)}});
+  Points deformed(n);
+  for (size_t k = 0; k < targets.size(); ++k) {
+    const std::string what = "target '" + targetNames[k] + "'";
+    std::map<std::string, int> attrs;
+    attrs["POSITION"] =
+        b.floats(packVec3(targets[k], path, what), TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+    if (options.normalDeltas) {
+      // The rest triangulation on the deformed positions: the same triangles
+      // the renderer blends, so at weight 1 it gets the deformed normal.
+      for (size_t v = 0; v < n; ++v) deformed[v] = neutral[v] + targets[k][v];
+      Points delta = vertexNormals(deformed, tri.tris);
+      for (size_t v = 0; v < n; ++v) delta[v] -= restNormals[v];
+      attrs["NORMAL"] =
+          b.floats(packVec3(delta, path, what + " normal"), TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+    }
+    prim.targets.push_back(std::move(attrs));
+  }
 
   std::string stem = std::filesystem::path(mesh.name).stem().string();
   if (stem.empty()) stem = "FaceTransfer";

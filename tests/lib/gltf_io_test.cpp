@@ -277,6 +277,71 @@ TEST(GltfIo, LargeMeshGetsUint32IndicesAndKeepsIsolatedVertices) {
   EXPECT_THROW(readGltfBase(path), InputError);  // no morph targets
 }
 
+/// The JSON and BIN chunks of a GLB.
+struct GlbParts {
+  json doc;
+  std::string bin;
+};
+
+GlbParts splitGlb(const std::string& bytes) {
+  auto u32 = [&](size_t at) {
+    uint32_t v;
+    std::memcpy(&v, bytes.data() + at, 4);
+    return v;
+  };
+  GlbParts g;
+  const uint32_t jsonLen = u32(12);
+  g.doc = json::parse(bytes.substr(20, jsonLen));
+  const size_t binAt = 20 + jsonLen;
+  g.bin = bytes.substr(binAt + 8, u32(binAt));
+  return g;
+}
+
+/// A VEC3 float accessor of a GLB as points.
+Points vec3s(const GlbParts& g, int accessor) {
+  const json& a = g.doc["accessors"][accessor];
+  const json& v = g.doc["bufferViews"][a["bufferView"].get<int>()];
+  const size_t at = v.value("byteOffset", size_t(0)) + a.value("byteOffset", size_t(0));
+  Points p(a["count"].get<size_t>());
+  for (size_t i = 0; i < p.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      float f;
+      std::memcpy(&f, g.bin.data() + at + 12 * i + 4 * k, 4);
+      p[i][k] = f;
+    }
+  return p;
+}
+
+TEST(GltfIo, NormalDeltasAreTheDeformedNormalMinusTheRestNormal) {
+  const Mesh m = test::gridMesh(3, 2, 1.0, 1.0);  // flat: normals +z
+  const size_t n = m.vertexCount();
+  Points tilt(n), still(n, Vec3::Zero());
+  for (size_t v = 0; v < n; ++v) tilt[v] = Vec3(0, 0, m.positions[v].x());  // onto the plane z = x
+  const std::string dir = test::tempDir("gltf_normals");
+  GltfWriteOptions o;
+  o.normalDeltas = true;
+  writeGltf(dir + "/n.glb", m, m.positions, {"tilt", "still"}, {tilt, still}, nullptr, o);
+  const GlbParts g = splitGlb(slurp(dir + "/n.glb"));
+  const json& targets = g.doc["meshes"][0]["primitives"][0]["targets"];
+  ASSERT_EQ(targets.size(), 2u);
+  const Points dt = vec3s(g, targets[0]["NORMAL"].get<int>());
+  const Points ds = vec3s(g, targets[1]["NORMAL"].get<int>());
+  const Vec3 want = Vec3(-1, 0, 1).normalized() - Vec3(0, 0, 1);
+  ASSERT_EQ(dt.size(), n);
+  for (size_t v = 0; v < n; ++v) {
+    EXPECT_LT((dt[v] - want).norm(), 1e-6) << v;
+    EXPECT_LT(ds[v].norm(), 1e-7) << v;
+  }
+  // POSITION deltas are unchanged by the option, and the file reads back.
+  const BaseModel b = readGltfBase(dir + "/n.glb");
+  ASSERT_EQ(b.poses.size(), 2u);
+  EXPECT_LT((b.poses[0].displacement[n - 1] - tilt[n - 1]).norm(), 1e-6);
+
+  writeGltf(dir + "/plain.glb", m, m.positions, {"tilt"}, {tilt});
+  const GlbParts plain = splitGlb(slurp(dir + "/plain.glb"));
+  EXPECT_FALSE(plain.doc["meshes"][0]["primitives"][0]["targets"][0].contains("NORMAL"));
+}
+
 // --- reading hand-made files -------------------------------------------------------
 
 TEST(GltfRead, BakesParentScaleAndNodeTranslationRotation) {

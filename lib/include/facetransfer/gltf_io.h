@@ -30,6 +30,13 @@ struct WeightsAnimation {
   bool step = false;                         ///< STEP instead of LINEAR
 };
 
+struct GltfWriteOptions {
+  /// Also give each morph target NORMAL deltas (the normal of the deformed
+  /// mesh minus the rest normal), for renderers that blend normals rather
+  /// than recompute them; without them an expression is shaded as neutral.
+  bool normalDeltas = false;
+};
+
 /// Writes `mesh` at `neutral` positions with one morph target per entry of
 /// `targets` (displacements, same vertex count), named in
 /// mesh.extras.targetNames, and the animation if given. .glb or .gltf by
@@ -40,6 +47,7 @@ struct WeightsAnimation {
 /// (degenerate ones dropped); normals are recomputed.
 void writeGltf(const std::string& path, const Mesh& mesh, const Points& neutral,
                const std::vector<std::string>& targetNames,
-               const std::vector<Points>& targets, const WeightsAnimation* animation = nullptr);
+               const std::vector<Points>& targets, const WeightsAnimation* animation = nullptr,
+               const GltfWriteOptions& options = {});
 
 }  // namespace ft
