@@ -6,6 +6,9 @@
 #include "facetransfer/gltf_io.h"
 #include "facetransfer/io.h"
 #include "facetransfer/landmarks.h"
+#include "facetransfer/livelink.h"
+#include "facetransfer/obj_sequence.h"
+#include "facetransfer/point_cache.h"
 #include "facetransfer/regions.h"
 #include "facetransfer/sequence.h"
 #include "facetransfer/timeline.h"
@@ -103,12 +106,17 @@ struct LoadedPair {
   std::unique_ptr<TransferSetup> setup;
 };
 
-LoadedPair loadPair(const PairArgs& a, InputGuard& guard) {
+// `posesRequired` is false when the animation brings its own vertex keys:
+// the base is then a neutral mesh alone.
+LoadedPair loadPair(const PairArgs& a, InputGuard& guard, bool posesRequired = true) {
   for (const auto* p : {&a.base, &a.baseShapes, &a.baseLandmarks, &a.target, &a.targetLandmarks}) guard.add(*p);
   auto progress = stderrProgress();
   LoadedPair lp;
   progress("load base", 0);
-  lp.base = loadBase(a.base, a.baseShapes, progress);
+  if (!posesRequired && a.baseShapes.empty())
+    lp.base.neutral = readMesh(a.base);
+  else
+    lp.base = loadBase(a.base, a.baseShapes, progress);
   progress("load target", 0);
   lp.target = readMesh(a.target);
   const Landmarks bl = readLandmarks(a.baseLandmarks, lp.base.neutral);
@@ -133,24 +141,37 @@ int runInfo(const std::string& path, bool asJson) {
   nlohmann::json j;
   j["file"] = path;
   std::error_code ec;
+  const std::string ext = extensionOf(path);
   if (fs::is_directory(path, ec)) {
-    // An OBJ sequence folder: its manifest, or the frames it holds.
-    size_t frames = 0;
-    for (const auto& e : fs::directory_iterator(path))
-      if (extensionOf(e.path().string()) == "obj") ++frames;
+    // An OBJ sequence folder: its frames, by the parser --base-obj-seq uses.
+    const ObjSequenceFolder f = scanObjSequence(path);
     j["kind"] = "obj-sequence";
-    j["frames"] = frames;
-    for (const auto& e : fs::directory_iterator(path))
-      if (extensionOf(e.path().string()) == "json") {
-        std::ifstream in(e.path());
-        try {
-          const auto m = nlohmann::json::parse(in);
-          if (m.value("format", "") == "facetransfer-objseq/1") j["manifest"] = m;
-        } catch (const std::exception&) {
-        }
-      }
+    j["name"] = f.name;
+    j["frames"] = f.files.size();
+    j["first_frame"] = f.frames.front();
+    j["last_frame"] = f.frames.back();
+    if (f.padding > 0) j["padding"] = f.padding;
+    j["missing_frames"] = f.missingCount;
+    j["vertices"] = readObjPositions(f.files.front()).size();
+    if (!f.manifest.empty()) {
+      std::ifstream in(f.manifest);
+      j["manifest"] = nlohmann::json::parse(in);
+    }
+  } else if (ext == "pc2" || ext == "mdd") {
+    const PointCacheInfo c = readPointCacheInfo(path);
+    j["kind"] = "point-cache";
+    j["format"] = ext;
+    j["points"] = c.points;
+    j["frames"] = c.frames;
+    if (c.format == PointCacheInfo::Format::Pc2) {
+      j["start_frame"] = c.startFrame;
+      j["sample_rate"] = c.sampleRate;  // frames per sample
+    } else {
+      j["fps"] = c.fps();
+      j["start_time"] = c.times.empty() ? 0.0 : c.times.front();
+      j["end_time"] = c.times.empty() ? 0.0 : c.times.back();
+    }
   } else {
-    const std::string ext = extensionOf(path);
     Mesh m;
     if (ext == "glb" || ext == "gltf") {
       m = readGltfMesh(path);
@@ -270,7 +291,7 @@ int runRegions(const std::string& meshPath, const std::string& lmPath, const std
 // --- transfer -----------------------------------------------------------
 
 int runTransfer(const PairArgs& a, const std::string& posesArg, const std::string& outDir,
-                const std::string& glb) {
+                const std::string& glb, bool gltfNormals) {
   if (outDir.empty() && glb.empty()) throw InputError("", "give --out-dir and/or --glb: nowhere to write");
   InputGuard guard;
   const auto t0 = std::chrono::steady_clock::now();
@@ -313,7 +334,9 @@ int runTransfer(const PairArgs& a, const std::string& posesArg, const std::strin
   if (!glb.empty()) {
     guard.check(glb);
     progress("write glTF", 0);
-    writeGltf(glb, lp.target, lp.target.positions, names, disps);
+    GltfWriteOptions go;
+    go.normalDeltas = gltfNormals;
+    writeGltf(glb, lp.target, lp.target.positions, names, disps, nullptr, go);
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!quiet)
@@ -324,69 +347,205 @@ int runTransfer(const PairArgs& a, const std::string& posesArg, const std::strin
 
 // --- sequence -----------------------------------------------------------
 
-int runSequence(const PairArgs& a, const std::string& timelinePath, const std::string& animation,
-                const std::string& objSeq, const std::string& glb, ObjSequenceOptions seqOpt) {
-  if (objSeq.empty() && glb.empty()) throw InputError("", "give --obj-seq and/or --glb: nowhere to write");
-  InputGuard guard;
-  guard.add(timelinePath);
-  LoadedPair lp = loadPair(a, guard);
-  auto progress = stderrProgress();
-  std::vector<std::string> names;
-  for (const auto& p : lp.base.poses) names.push_back(p.name);
+struct SequenceArgs {
+  // The animation: at most one of these, else the base's own glTF animation.
+  std::string timeline, animation, livelink, livelinkMap, baseObjSeq;
+  std::string objSeq, glb, pc2, mdd;
+  double fps = 0;  // 0: the source's own rate
+  bool gltfNormals = false;
+  ObjSequenceOptions seqOpt;
+};
 
-  // The animation to carry: a timeline of pose clips, or one of the base's.
+void warn(const std::string& what) {
+  if (!quiet) std::fprintf(stderr, "[facetransfer] warning: %s\n", what.c_str());
+}
+
+std::string joinNames(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+// What the outputs are made from. Weight-driven: `morphs` are the transferred
+// poses and `track` weights them. Vertex-driven: `vertexSeq` holds the base
+// keys, transferred one at a time unless the glb needs them all.
+struct TargetAnimation {
   WeightTrack track;
-  std::vector<Points> morphs;  // target displacements that the track weights
-  if (!timelinePath.empty()) {
-    const Timeline tl = readTimeline(timelinePath);
+  std::vector<std::string> names;
+  std::vector<Points> morphs;
+  const Sequence* vertexSeq = nullptr;
+  double fps = 30;
+};
+
+// Streams frames at uniform times for OBJ sequences and point caches: a
+// weight track is interpolated, vertex keys are blended two at a time.
+class FrameSampler {
+public:
+  FrameSampler(const TargetAnimation& anim, const Mesh& target, const TransferSetup& setup)
+      : a_(anim), target_(target), setup_(setup) {}
+
+  void operator()(double t, Points& out) {
+    if (!a_.vertexSeq) {
+      evaluateFrame(target_.positions, a_.morphs, weightsAt(a_.track, t), out);
+      return;
+    }
+    const KeyBlend kb = keyBlendAt(a_.vertexSeq->times, t, a_.track.step);
+    const Points& d0 = key(kb.k0);
+    out = target_.positions;
+    if (kb.alpha > 0) {
+      const Points& d1 = key(kb.k1);
+      for (size_t v = 0; v < out.size(); ++v) out[v] += (1 - kb.alpha) * d0[v] + kb.alpha * d1[v];
+    } else {
+      for (size_t v = 0; v < out.size(); ++v) out[v] += d0[v];
+    }
+  }
+
+private:
+  // Frames move forward, so the last two keys are all that is ever reused.
+  const Points& key(size_t k) {
+    if (!a_.morphs.empty()) return a_.morphs[k];
+    for (auto& c : cache_)
+      if (c.first == k) return c.second;
+    auto& slot = cache_[next_++ % 2];
+    slot.first = k;
+    slot.second = transferVertexKey(setup_, *a_.vertexSeq, k);
+    return slot.second;
+  }
+
+  const TargetAnimation& a_;
+  const Mesh& target_;
+  const TransferSetup& setup_;
+  std::pair<size_t, Points> cache_[2] = {{SIZE_MAX, {}}, {SIZE_MAX, {}}};
+  size_t next_ = 0;
+};
+
+int runSequence(const PairArgs& a, SequenceArgs s) {
+  if (s.objSeq.empty() && s.glb.empty() && s.pc2.empty() && s.mdd.empty())
+    throw InputError("", "give --obj-seq, --glb, --pc2 and/or --mdd: nowhere to write");
+  InputGuard guard;
+  for (const auto* p : {&s.timeline, &s.livelink, &s.livelinkMap, &s.baseObjSeq}) guard.add(*p);
+  const bool vertexSource = !s.baseObjSeq.empty();
+  LoadedPair lp = loadPair(a, guard, !vertexSource);
+  auto progress = stderrProgress();
+  std::vector<std::string> poseNames;
+  for (const auto& p : lp.base.poses) poseNames.push_back(p.name);
+
+  TargetAnimation anim;
+  anim.names = poseNames;
+  Sequence seqStore;  // a sequence read here (Live Link, OBJ frames)
+  const Sequence* seq = nullptr;
+  if (!s.timeline.empty()) {
+    Timeline tl = readTimeline(s.timeline);
     for (const auto& c : tl.clips)
-      if (lp.base.poseIndex(c.pose) < 0) throw InputError(timelinePath, "clip pose '" + c.pose + "' is not a pose of the base");
-    seqOpt.fps = tl.fps;
-    track = sampleTimeline(tl, names);
-    morphs = transferPoses(*lp.setup, lp.base, progress);
+      if (lp.base.poseIndex(c.pose) < 0)
+        throw InputError(s.timeline, "clip pose '" + c.pose + "' is not a pose of the base");
+    if (s.fps > 0) tl.fps = s.fps;  // sampled at the asked rate directly, not resampled
+    anim.fps = tl.fps;
+    anim.track = sampleTimeline(tl, poseNames);
+  } else if (!s.livelink.empty()) {
+    anim.fps = s.fps > 0 ? s.fps : 60;  // Live Link Face records at 60
+    const LiveLinkTake take = readLiveLinkCsv(s.livelink, anim.fps);
+    const ShapeMap map = s.livelinkMap.empty() ? ShapeMap{} : readShapeMap(s.livelinkMap);
+    const ChannelMapping m = mapChannels(take.channels, poseNames, map, s.livelinkMap);
+    if (m.mappedCount() == 0)
+      throw InputError(s.livelink, "none of its " + std::to_string(take.channels.size()) +
+                                       " channels matches a pose of the base " + a.base +
+                                       " (give a map with --livelink-map)");
+    if (!quiet)
+      std::fprintf(stderr, "[facetransfer] %s: %zu rows, %zu of %zu channels drive poses\n", s.livelink.c_str(),
+                   take.times.size(), m.mappedCount(), take.channels.size());
+    if (!m.unmapped.empty())
+      warn(s.livelink + ": " + std::to_string(m.unmapped.size()) +
+           " channel(s) match no pose of the base and are dropped: " + joinNames(m.unmapped));
+    if (!m.rotations.empty())
+      warn(s.livelink + ": head/eye rotation channels ignored (poses cannot rotate): " + joinNames(m.rotations));
+    if (!m.ignoredByMap.empty()) warn(s.livelink + ": ignored by the map: " + joinNames(m.ignoredByMap));
+    for (const auto& n : m.notes) warn(s.livelink + ": " + n);
+    seqStore = liveLinkSequence(take, m, poseNames.size());
+    seq = &seqStore;
+  } else if (vertexSource) {
+    const ObjSequenceFolder f = scanObjSequence(s.baseObjSeq);
+    anim.fps = s.fps > 0 ? s.fps : f.manifestFps > 0 ? f.manifestFps : 30;
+    if (f.missingCount)
+      warn(s.baseObjSeq + ": " + std::to_string(f.missingCount) + " frame number(s) missing between " +
+           std::to_string(f.frames.front()) + " and " + std::to_string(f.frames.back()) +
+           "; the frames around them are blended");
+    seqStore = readObjSequence(f, lp.base.neutral.positions, anim.fps, progress);
+    seq = &seqStore;
   } else {
     if (lp.base.sequences.empty())
-      throw InputError(a.base, "has no animation: give --timeline, or a base glTF with a weights animation");
-    const Sequence* seq = &lp.base.sequences.front();
-    if (!animation.empty()) {
+      throw InputError(a.base, "has no animation: give --timeline, --livelink, --base-obj-seq, or a base glTF "
+                               "with a weights animation");
+    seq = &lp.base.sequences.front();
+    if (!s.animation.empty()) {
       seq = nullptr;
-      for (const auto& s : lp.base.sequences)
-        if (s.name == animation) seq = &s;
-      if (!seq) throw InputError(a.base, "has no animation named '" + animation + "'");
+      for (const auto& q : lp.base.sequences)
+        if (q.name == s.animation) seq = &q;
+      if (!seq) throw InputError(a.base, "has no animation named '" + s.animation + "'");
     }
-    track.times = seq->times;
-    track.step = seq->interpolation == Sequence::Interpolation::Step;
+    anim.fps = s.fps > 0 ? s.fps : 30;
+  }
+  if (seq) {
+    anim.track.times = seq->times;
+    anim.track.step = seq->interpolation == Sequence::Interpolation::Step;
     if (seq->weightDriven()) {
-      // Weight-driven: the transfer is per blendshape; only the curves move over.
-      track.weights = seq->weights;
-      morphs = transferPoses(*lp.setup, lp.base, progress);
+      anim.track.weights = seq->weights;
     } else {
-      morphs = transferVertexSequence(*lp.setup, *seq, progress);
-      names.clear();
-      for (size_t k = 0; k < morphs.size(); ++k) {
-        names.push_back("key_" + std::to_string(k));
-        std::vector<double> onehot(morphs.size(), 0.0);
-        onehot[k] = 1;
-        track.weights.push_back(onehot);
-      }
+      anim.vertexSeq = seq;
+      anim.names.clear();
+      for (size_t k = 0; k < seq->positions.size(); ++k) anim.names.push_back("key_" + std::to_string(k));
     }
   }
-  if (!objSeq.empty()) {
-    guard.check(objSeq);
-    writeObjSequence(objSeq, lp.target, track.times.size(),
-                     [&](size_t f, Points& p) { evaluateFrame(lp.target.positions, morphs, track.weights[f], p); },
-                     seqOpt, progress);
+  if (anim.track.times.empty()) throw InputError(a.base, "the animation has no keys");
+
+  // Weight-driven: the transfer is per blendshape; only the curves move over.
+  if (!anim.vertexSeq)
+    anim.morphs = transferPoses(*lp.setup, lp.base, progress);
+  else if (!s.glb.empty())
+    anim.morphs = transferVertexSequence(*lp.setup, *anim.vertexSeq, progress);
+
+  // Frame outputs are sampled at a uniform rate from the first key to the last.
+  const std::vector<double> times = frameTimes(anim.track.times.back(), anim.fps);
+  s.seqOpt.fps = anim.fps;
+  FrameSampler sample(anim, lp.target, *lp.setup);
+  auto frame = [&](size_t f, Points& p) { sample(times[f], p); };
+  const size_t n = lp.target.vertexCount();
+  if (!s.objSeq.empty()) {
+    guard.check(s.objSeq);
+    writeObjSequence(s.objSeq, lp.target, times.size(), frame, s.seqOpt, progress);
   }
-  if (!glb.empty()) {
-    guard.check(glb);
+  if (!s.pc2.empty()) {
+    guard.check(s.pc2);
+    // Sample k at frame start + k, as in the OBJ sequence's numbering.
+    writePc2(s.pc2, n, times.size(), frame, s.seqOpt.startFrame, 1.0, progress);
+  }
+  if (!s.mdd.empty()) {
+    guard.check(s.mdd);
+    writeMdd(s.mdd, n, times, frame, progress);
+  }
+  if (!s.glb.empty()) {
+    guard.check(s.glb);
     progress("write glTF", 0);
-    WeightsAnimation anim;
-    anim.times = track.times;
-    anim.weights = track.weights;
-    anim.step = track.step;
-    writeGltf(glb, lp.target, lp.target.positions, names, morphs, &anim);
+    // glTF interpolates between its own keys, so the glb keeps the source's.
+    WeightsAnimation w;
+    w.times = anim.track.times;
+    w.step = anim.track.step;
+    if (anim.vertexSeq) {
+      for (size_t k = 0; k < anim.morphs.size(); ++k) {
+        std::vector<double> onehot(anim.morphs.size(), 0.0);
+        onehot[k] = 1;
+        w.weights.push_back(std::move(onehot));
+      }
+    } else {
+      w.weights = anim.track.weights;
+    }
+    GltfWriteOptions go;
+    go.normalDeltas = s.gltfNormals;
+    writeGltf(s.glb, lp.target, lp.target.positions, anim.names, anim.morphs, &w, go);
   }
-  if (!quiet) std::fprintf(stderr, "[facetransfer] wrote %zu frame(s)\n", track.times.size());
+  if (!quiet)
+    std::fprintf(stderr, "[facetransfer] wrote %zu frame(s) at %g fps, %zu key(s)\n", times.size(), anim.fps,
+                 anim.track.times.size());
   return 0;
 }
 
@@ -430,8 +589,9 @@ int main(int argc, char** argv) {
 
   std::string infoPath;
   bool infoJson = false;
-  auto* info = app.add_subcommand("info", "Describe a mesh, a glTF (morph targets, animations) or an OBJ sequence folder");
-  info->add_option("model", infoPath, "Mesh file or OBJ sequence folder")->required();
+  auto* info = app.add_subcommand(
+      "info", "Describe a mesh, a glTF (morph targets, animations), an OBJ sequence folder or a PC2/MDD point cache");
+  info->add_option("model", infoPath, "Mesh file, OBJ sequence folder, .pc2 or .mdd")->required();
   info->add_flag("--json", infoJson, "Print JSON");
 
   std::string rMesh, rLm, rOut, rPly, rAlgo = "exact";
@@ -449,19 +609,42 @@ int main(int argc, char** argv) {
   transfer->add_option("--poses", poses, "all, or a comma-separated list of pose names")->capture_default_str();
   transfer->add_option("--out-dir", outDir, "Write <pose>.obj here (target vertices, order and frame)");
   transfer->add_option("--glb", tGlb, "Write the target with one morph target per pose");
+  bool tNormals = false;
+  transfer->add_flag("--gltf-normals", tNormals, "Give the GLB's morph targets NORMAL deltas too");
 
   PairArgs sArgs;
-  std::string timeline, animation, objSeq, sGlb;
-  ObjSequenceOptions seqOpt;
-  auto* sequence = app.add_subcommand("sequence", "Transfer a base animation or a timeline of pose clips; write an OBJ sequence and/or a GLB");
+  SequenceArgs sq;
+  auto* sequence = app.add_subcommand(
+      "sequence", "Transfer a base animation, a Live Link Face take or a timeline of pose clips; write an OBJ "
+                  "sequence, point caches (PC2, MDD) and/or a GLB");
   sArgs.add(sequence);
-  sequence->add_option("--timeline", timeline, "Timeline file (facetransfer-timeline/1); else the base's own animation");
-  sequence->add_option("--animation", animation, "Name of the base glTF animation (default: the first)");
-  sequence->add_option("--obj-seq", objSeq, "Folder for <name>_<frame>.obj frames and a manifest");
-  sequence->add_option("--glb", sGlb, "GLB with morph targets and the weights animation");
-  sequence->add_option("--name", seqOpt.name, "Frame file name stem")->capture_default_str();
-  sequence->add_option("--start-frame", seqOpt.startFrame, "Number of the first frame")->capture_default_str();
-  sequence->add_option("--padding", seqOpt.padding, "Zero padding of frame numbers")->check(CLI::Range(1, 9))->capture_default_str();
+  auto* oTimeline = sequence->add_option("--timeline", sq.timeline,
+                                         "Timeline file (facetransfer-timeline/1); else the base's own animation");
+  auto* oAnimation = sequence->add_option("--animation", sq.animation, "Name of the base glTF animation (default: the first)");
+  auto* oLivelink = sequence->add_option("--livelink", sq.livelink,
+                                         "Live Link Face / ARKit CSV take: its blendshape channels drive the base poses");
+  sequence->add_option("--livelink-map", sq.livelinkMap,
+                       "JSON {\"CSVName\": \"pose\" or [\"pose\", ...] or \"\" to ignore}: overrides the automatic matching")
+      ->needs(oLivelink);
+  auto* oObjSeq = sequence->add_option("--base-obj-seq", sq.baseObjSeq,
+                                       "Folder of <name>_<frame>.obj base frames (the base's vertices); each frame "
+                                       "moves away from --base");
+  oTimeline->excludes(oLivelink)->excludes(oObjSeq)->excludes(oAnimation);
+  oLivelink->excludes(oObjSeq)->excludes(oAnimation);
+  oObjSeq->excludes(oAnimation);
+  sequence->add_option("--fps", sq.fps,
+                       "Frame rate of the frame outputs (and of Live Link timecodes); default: the timeline's, 60 "
+                       "for Live Link, the OBJ sequence manifest's, else 30")
+      ->check(CLI::Range(0.001, 10000.0));
+  sequence->add_option("--obj-seq", sq.objSeq, "Folder for <name>_<frame>.obj frames and a manifest");
+  sequence->add_option("--pc2", sq.pc2, "PC2 point cache of every frame (target vertex order; rest mesh = the target)");
+  sequence->add_option("--mdd", sq.mdd, "MDD point cache of every frame (target vertex order; rest mesh = the target)");
+  sequence->add_option("--glb", sq.glb, "GLB with morph targets and the weights animation");
+  sequence->add_flag("--gltf-normals", sq.gltfNormals, "Give the GLB's morph targets NORMAL deltas too");
+  sequence->add_option("--name", sq.seqOpt.name, "Frame file name stem")->capture_default_str();
+  sequence->add_option("--start-frame", sq.seqOpt.startFrame, "Number of the first frame (OBJ names, PC2 start)")
+      ->capture_default_str();
+  sequence->add_option("--padding", sq.seqOpt.padding, "Zero padding of frame numbers")->check(CLI::Range(1, 9))->capture_default_str();
 
   std::string eCase, ePred, eJson;
   auto* eval = app.add_subcommand("eval", "Score predictions against a ground-truth case (E_rel, as in shared/data/ict/README.md)");
@@ -477,8 +660,8 @@ int main(int argc, char** argv) {
   try {
     if (*info) return runInfo(infoPath, infoJson);
     if (*regions) return runRegions(rMesh, rLm, rOut, rPly, rAlgo);
-    if (*transfer) return runTransfer(tArgs, poses, outDir, tGlb);
-    if (*sequence) return runSequence(sArgs, timeline, animation, objSeq, sGlb, seqOpt);
+    if (*transfer) return runTransfer(tArgs, poses, outDir, tGlb, tNormals);
+    if (*sequence) return runSequence(sArgs, sq);
     if (*eval) return runEval(eCase, ePred, eJson);
   } catch (const InputError& e) {
     std::fprintf(stderr, "facetransfer: error: %s\n", e.what());

@@ -41,5 +41,56 @@ check info-glb 0 "morph_targets: 8" -- "$ft" info "$tmp/all.glb"
 printf '{"format": "facetransfer-timeline/1", "fps": 24, "clips": [{"pose": "jawOpen", "start": 0, "end": 1}, {"pose": "mouthSmile_L", "start": 0.5, "end": 1.5}]}' > "$tmp/tl.json"
 check sequence 0 "" -- "$ft" -q sequence "${B[@]}" "${T[@]}" --timeline "$tmp/tl.json" --obj-seq "$tmp/seq" --glb "$tmp/seq.glb"
 check info-seq 0 "frames: 37" -- "$ft" info "$tmp/seq"
+same() {  # same NAME A B: the two values agree
+  if [ "$2" = "$3" ]; then echo "ok   $1"; passes=$((passes+1)); else echo "FAIL $1: '$2' != '$3'"; fails=$((fails+1)); fi
+}
+nv=$(grep -c '^v ' "$demo/target/neutral.obj")
+
+# Point caches and info on them.
+check nowhere 1 "nowhere to write" -- "$ft" -q sequence "${B[@]}" "${T[@]}" --timeline "$tmp/tl.json"
+check seq-pc2 0 "" -- "$ft" -q sequence "${B[@]}" "${T[@]}" --timeline "$tmp/tl.json" --pc2 "$tmp/tl.pc2" --mdd "$tmp/tl.mdd"
+check info-pc2 0 "frames: 37" -- "$ft" info "$tmp/tl.pc2"
+check info-pc2-points 0 "points: $nv" -- "$ft" info "$tmp/tl.pc2"
+check info-mdd 0 "fps: 24" -- "$ft" info "$tmp/tl.mdd"
+head -c 40 "$tmp/tl.pc2" > "$tmp/cut.pc2"
+check info-truncated-pc2 1 "cut.pc2: truncated: the header says $nv points x 37 frames" -- "$ft" info "$tmp/cut.pc2"
+
+# A Live Link Face take as the animation.
+LL=$repo/tests/data/livelink_take.csv
+check livelink 0 "match no pose of the base and are dropped: .*TongueOut" -- "$ft" sequence "${B[@]}" "${T[@]}" --livelink "$LL" --obj-seq "$tmp/ll" --pc2 "$tmp/ll.pc2" --glb "$tmp/ll.glb" --gltf-normals
+check livelink-rotations 0 "head/eye rotation channels ignored (poses cannot rotate): HeadYaw" -- "$ft" sequence "${B[@]}" "${T[@]}" --livelink "$LL" --pc2 "$tmp/ll.pc2"
+check livelink-frames 0 "frames: 6" -- "$ft" info "$tmp/ll.pc2"
+check livelink-glb 0 "morph_targets: 8" -- "$ft" info "$tmp/ll.glb"
+check livelink-wrong-fps 1 "frame 58, not below the frame rate 30 (give the take's rate with --fps)" -- "$ft" -q sequence "${B[@]}" "${T[@]}" --livelink "$LL" --fps 30 --pc2 "$tmp/ll30.pc2"
+check livelink-60fps 0 "wrote 6 frame(s) at 60 fps" -- "$ft" sequence "${B[@]}" "${T[@]}" --livelink "$LL" --fps 60 --pc2 "$tmp/ll60.pc2"
+printf '{"JawOpen": "", "MouthRight": "mouthLeft"}' > "$tmp/map.json"
+check livelink-map 0 "ignored by the map: JawOpen" -- "$ft" sequence "${B[@]}" "${T[@]}" --livelink "$LL" --livelink-map "$tmp/map.json" --pc2 "$tmp/llm.pc2"
+printf '{"JawOpen": "smirk"}' > "$tmp/badmap.json"
+check livelink-badmap 1 "badmap.json: entry 'JawOpen': the base has no pose 'smirk'" -- "$ft" -q sequence "${B[@]}" "${T[@]}" --livelink "$LL" --livelink-map "$tmp/badmap.json" --pc2 "$tmp/x.pc2"
+check livelink-map-alone 2 "" -- "$ft" -q sequence "${B[@]}" "${T[@]}" --livelink-map "$tmp/map.json" --pc2 "$tmp/x.pc2"
+check two-sources 2 "" -- "$ft" -q sequence "${B[@]}" "${T[@]}" --livelink "$LL" --timeline "$tmp/tl.json" --pc2 "$tmp/x.pc2"
+printf 'Time,JawOpen\n0,1\n' > "$tmp/notc.csv"
+check livelink-no-timecode 1 "notc.csv: line 1: no Timecode column" -- "$ft" -q sequence "${B[@]}" "${T[@]}" --livelink "$tmp/notc.csv" --pc2 "$tmp/x.pc2"
+printf 'Timecode,BlendShapeCount,JawOpen\n00:00:00:01,1,0.5\n00:00:00:02,1,zero\n' > "$tmp/nan.csv"
+check livelink-not-number 1 "nan.csv: line 3: column 'JawOpen': 'zero' is not a number" -- "$ft" -q sequence "${B[@]}" "${T[@]}" --livelink "$tmp/nan.csv" --pc2 "$tmp/x.pc2"
+[ ! -e "$tmp/x.pc2" ] && same no-partial-output yes yes || same no-partial-output yes no
+
+# Base frames as OBJ files: vertex animation without blendshapes. Frame 1 is
+# the base's jawOpen shape, so it must come out as the transferred jawOpen pose.
+mkdir -p "$tmp/bseq"
+cp "$demo/base/shapes/jawOpen.obj" "$tmp/bseq/take_0001.obj"
+cp "$demo/base/shapes/eyeBlink_L.obj" "$tmp/bseq/take_0002.obj"
+cp "$demo/base/neutral.obj" "$tmp/bseq/take_0003.obj"
+BN=(--base "$demo/base/neutral.obj" --base-landmarks "$demo/base/landmarks.json")
+check info-base-seq 0 "name: take" -- "$ft" info "$tmp/bseq"
+check base-obj-seq 0 "" -- "$ft" -q sequence "${BN[@]}" "${T[@]}" --base-obj-seq "$tmp/bseq" --fps 24 --obj-seq "$tmp/bout" --mdd "$tmp/bout.mdd" --glb "$tmp/bout.glb"
+check base-obj-seq-frames 0 "frames: 3" -- "$ft" info "$tmp/bout.mdd"
+check base-obj-seq-glb 0 "morph_target_names: key_0 key_1 key_2" -- "$ft" info "$tmp/bout.glb"
+same base-obj-seq-frame-is-pose "$(grep '^v ' "$tmp/p/jawOpen.obj" | md5sum)" "$(grep '^v ' "$tmp/bout/frame_0001.obj" | md5sum)"
+same base-obj-seq-rest-is-neutral "$(grep '^v ' "$demo/target/neutral.obj" | awk '{print $2+0, $3+0, $4+0}' | md5sum)" \
+  "$(grep '^v ' "$tmp/bout/frame_0003.obj" | awk '{print $2+0, $3+0, $4+0}' | md5sum)"
+cp "$demo/target/neutral.obj" "$tmp/bseq/take_0004.obj"
+check base-obj-seq-count 1 "take_0004.obj: has $nv vertices but the base has" -- "$ft" -q sequence "${BN[@]}" "${T[@]}" --base-obj-seq "$tmp/bseq" --pc2 "$tmp/y.pc2"
+check transfer-normals 0 "" -- "$ft" -q transfer "${B[@]}" "${T[@]}" --poses jawOpen --gltf-normals --glb "$tmp/n.glb"
 echo "$passes passed, $fails failed"
 [ "$fails" = 0 ]

@@ -21,7 +21,12 @@ T=(--target "$demo/target/neutral.obj" --target-landmarks "$demo/target/landmark
 "$ft" -q transfer "${B[@]}" "${T[@]}" --out-dir "$out/poses" --glb "$out/poses.glb" || exit 1
 "$ft" -q transfer "${B[@]}" "${T[@]}" --poses jawOpen --out-dir "$out/one" --glb "$out/poses.gltf" || exit 1
 "$ft" -q sequence "${B[@]}" "${T[@]}" --timeline "$repo/data/demo-timeline.json" --glb "$out/anim.glb" || exit 1
-NODE_PATH="$work/node_modules" node "$here/validate_gltf.js" "$out/poses.glb" "$out/poses.gltf" "$out/anim.glb"
+# Morph targets with NORMAL deltas, from poses and from a Live Link take.
+"$ft" -q transfer "${B[@]}" "${T[@]}" --gltf-normals --glb "$out/normals.glb" || exit 1
+"$ft" -q sequence "${B[@]}" "${T[@]}" --livelink "$repo/tests/data/livelink_take.csv" --gltf-normals \
+  --glb "$out/livelink.gltf" || exit 1
+files=("$out/poses.glb" "$out/poses.gltf" "$out/anim.glb" "$out/normals.glb" "$out/livelink.gltf")
+NODE_PATH="$work/node_modules" node "$here/validate_gltf.js" "${files[@]}"
 rc=$?
-[ $rc = 0 ] && echo "3 passed, 0 failed" || echo "0 passed, 3 failed"
+[ $rc = 0 ] && echo "${#files[@]} passed, 0 failed" || echo "some of ${#files[@]} failed"
 exit $rc
