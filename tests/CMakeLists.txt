@@ -26,4 +26,12 @@ add_test(NAME gltf_validator
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/gltf_validator_test.sh $<TARGET_FILE:facetransfer>
           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/interop)
 set_tests_properties(gltf_validator PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS interop)
+# Blender (headless) imports our glb, OBJ frames and point caches. Blender is
+# not in install-deps.sh (450 MB): without it these tests are skipped.
+foreach(check gltf obj_seq point_cache)
+  add_test(NAME blender_${check}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/blender_test.sh $<TARGET_FILE:facetransfer>
+            ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/interop ${check})
+  set_tests_properties(blender_${check} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS interop)
+endforeach()
 add_subdirectory(gui)
