@@ -3,6 +3,7 @@
 #include "facetransfer/error.h"
 #include "facetransfer/gltf_io.h"
 #include "facetransfer/io.h"
+#include "facetransfer/point_cache.h"
 
 #include <QApplication>
 #include <QComboBox>
@@ -67,6 +68,30 @@ size_t exportObjSequence(const Project& project, const QString& dir, int firstFr
   return count;
 }
 
+size_t exportPointCache(const Project& project, const QString& path, PointCacheFormat format, int firstFrame,
+                        int lastFrame, double fps, const ft::ProgressFn& progress) {
+  requireSetup(project);
+  if (lastFrame < firstFrame) throw ft::InputError(path.toStdString(), "the frame range is empty");
+  if (!(fps > 0)) throw ft::InputError(path.toStdString(), "the frame rate must be positive");
+  const auto names = project.poseNames();
+  const ft::Timeline& tl = project.timeline();
+  const ft::Mesh& target = *project.target();
+  const auto& poses = project.transferredPoses();
+  const size_t count = size_t(lastFrame - firstFrame + 1);
+  const auto frame = [&](size_t i, ft::Points& out) {
+    const auto w = tl.weightsAt(double(firstFrame + int(i)) / fps, names);
+    ft::evaluateFrame(target.positions, poses, w, out);
+  };
+  if (format == PointCacheFormat::Pc2) {
+    ft::writePc2(path.toStdString(), target.vertexCount(), count, frame, firstFrame, 1.0, progress);
+  } else {
+    std::vector<double> times(count);
+    for (size_t i = 0; i < count; ++i) times[i] = double(firstFrame + int(i)) / fps;
+    ft::writeMdd(path.toStdString(), target.vertexCount(), times, frame, progress);
+  }
+  return count;
+}
+
 size_t exportPoseObjs(const Project& project, const QString& dir, const ft::ProgressFn& progress) {
   requireSetup(project);
   QDir().mkpath(dir);
@@ -88,8 +113,9 @@ ExportDialog::ExportDialog(Project* project, QWidget* parent) : QDialog(parent),
   setWindowTitle(tr("Export target animation"));
   auto* form = new QFormLayout(this);
   kind_ = new QComboBox;
+  // Appended, not inserted: the index is the kind everywhere below.
   kind_->addItems({tr("glTF binary (.glb): morph targets + timeline"), tr("OBJ sequence"),
-                   tr("One OBJ per pose")});
+                   tr("One OBJ per pose"), tr("PC2 point cache (.pc2)"), tr("MDD point cache (.mdd)")});
   form->addRow(tr("Format"), kind_);
   auto* row = new QHBoxLayout;
   path_ = new QLineEdit;
@@ -126,18 +152,26 @@ ExportDialog::ExportDialog(Project* project, QWidget* parent) : QDialog(parent),
   updateEnabled();
 }
 
+bool ExportDialog::isFileKind() const {
+  const int k = kind_->currentIndex();
+  return k == 0 || k == 3 || k == 4;
+}
+
 void ExportDialog::updateEnabled() {
-  const bool seq = kind_->currentIndex() == 1;
-  for (QWidget* w : {static_cast<QWidget*>(first_), static_cast<QWidget*>(last_),
-                     static_cast<QWidget*>(fps_), static_cast<QWidget*>(name_),
-                     static_cast<QWidget*>(padding_)})
-    w->setEnabled(seq);
+  const int k = kind_->currentIndex();
+  const bool framed = k == 1 || k == 3 || k == 4;
+  for (QWidget* w : {static_cast<QWidget*>(first_), static_cast<QWidget*>(last_), static_cast<QWidget*>(fps_)})
+    w->setEnabled(framed);
+  name_->setEnabled(k == 1);
+  padding_->setEnabled(k == 1);
 }
 
 void ExportDialog::browse() {
   QString p;
-  if (kind_->currentIndex() == 0)
-    p = QFileDialog::getSaveFileName(this, tr("Export glb"), path_->text(), tr("glTF binary (*.glb)"),
+  static const char* const filters[] = {"glTF binary (*.glb)", "", "", "PC2 point cache (*.pc2)",
+                                        "MDD point cache (*.mdd)"};
+  if (isFileKind())
+    p = QFileDialog::getSaveFileName(this, tr("Export file"), path_->text(), tr(filters[kind_->currentIndex()]),
                                      nullptr, QFileDialog::DontConfirmOverwrite);
   else
     p = QFileDialog::getExistingDirectory(this, tr("Export folder"), path_->text());
@@ -150,7 +184,7 @@ void ExportDialog::run() {
   const int kind = kind_->currentIndex();
   // Ask before replacing anything that is there.
   bool exists = false;
-  if (kind == 0) {
+  if (isFileKind()) {
     exists = QFileInfo::exists(path);
   } else if (kind == 1) {
     ft::ObjSequenceOptions o;
@@ -182,6 +216,9 @@ void ExportDialog::run() {
       o.padding = padding_->value();
       o.fps = fps_->value();
       exportObjSequence(*project_, path, first_->value(), last_->value(), o, pf);
+    } else if (kind == 3 || kind == 4) {
+      exportPointCache(*project_, path, kind == 3 ? PointCacheFormat::Pc2 : PointCacheFormat::Mdd, first_->value(),
+                       last_->value(), fps_->value(), pf);
     } else {
       exportPoseObjs(*project_, path, pf);
     }

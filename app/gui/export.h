@@ -1,6 +1,6 @@
 // Exports of the animated target (no widgets here, so tests call them):
 // a .glb with one morph target per pose and the timeline as a weight
-// animation, an OBJ sequence, or one OBJ per pose.
+// animation, an OBJ sequence, a PC2 or MDD point cache, or one OBJ per pose.
 #pragma once
 #include "facetransfer/progress.h"
 #include "facetransfer/sequence.h"
@@ -22,6 +22,11 @@ void exportGlb(const Project& project, const QString& path);
 /// \return the number of files written (frames).
 size_t exportObjSequence(const Project& project, const QString& dir, int firstFrame, int lastFrame,
                          const ft::ObjSequenceOptions& options, const ft::ProgressFn& progress = {});
+enum class PointCacheFormat { Pc2, Mdd };
+/// Frames firstFrame..lastFrame of the timeline at `fps` as one point cache
+/// (the target is its rest mesh). \return the number of frames.
+size_t exportPointCache(const Project& project, const QString& path, PointCacheFormat format, int firstFrame,
+                        int lastFrame, double fps, const ft::ProgressFn& progress = {});
 /// <dir>/<pose>.obj for every pose. \return the number of files.
 size_t exportPoseObjs(const Project& project, const QString& dir, const ft::ProgressFn& progress = {});
 
@@ -34,6 +39,7 @@ private:
   void browse();
   void run();
   void updateEnabled();
+  bool isFileKind() const;  ///< the path names a file, not a folder
 
   Project* project_;
   QComboBox* kind_;

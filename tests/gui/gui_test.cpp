@@ -10,7 +10,9 @@
 #include "timeline_widget.h"
 
 #include "facetransfer/gltf_io.h"
+#include "facetransfer/io.h"
 #include "facetransfer/landmarks.h"
+#include "facetransfer/point_cache.h"
 
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
@@ -18,6 +20,8 @@
 #include <QtTest>
 #include <vtkCamera.h>
 #include <vtkRenderer.h>
+
+#include <algorithm>
 
 using namespace ftgui;
 
@@ -208,6 +212,21 @@ void GuiTest::exportGlbAndObjSequence() {
   const QStringList objs = QDir(dir).entryList({"face_*.obj"}, QDir::Files);
   QCOMPARE(objs.size(), 31);
   QVERIFY(objs.contains("face_0000.obj") && objs.contains("face_0030.obj"));
+
+  // The point caches hold the same frames as the OBJ sequence.
+  const QString pc2 = tmp_.filePath("take.pc2"), mdd = tmp_.filePath("take.mdd");
+  QCOMPARE(exportPointCache(pr, pc2, PointCacheFormat::Pc2, 0, 30, 30), size_t(31));
+  QCOMPARE(exportPointCache(pr, mdd, PointCacheFormat::Mdd, 0, 30, 30), size_t(31));
+  const ft::PointCache pcache = ft::readPc2(pc2.toStdString());
+  const ft::PointCache mcache = ft::readMdd(mdd.toStdString());
+  QCOMPARE(pcache.frames.size(), size_t(31));
+  QCOMPARE(pcache.info.points, pr.target()->vertexCount());
+  QVERIFY(std::abs(mcache.info.fps() - 30) < 1e-3);
+  const ft::Points objFrame = ft::readObjPositions(QDir(dir).filePath("face_0015.obj").toStdString());
+  double err = 0;
+  for (size_t v = 0; v < objFrame.size(); ++v)
+    err = std::max({err, (pcache.frames[15][v] - objFrame[v]).norm(), (mcache.frames[15][v] - objFrame[v]).norm()});
+  QVERIFY2(err < 1e-3, qPrintable(QString("point cache frame 15 differs from face_0015.obj by %1").arg(err)));
 
   const QString poses = tmp_.filePath("poses");
   QCOMPARE(exportPoseObjs(pr, poses), pr.base()->poses.size());
