@@ -460,7 +460,10 @@ int runSequence(const PairArgs& a, SequenceArgs s) {
     if (!m.rotations.empty())
       warn(s.livelink + ": head/eye rotation channels ignored (poses cannot rotate): " + joinNames(m.rotations));
     if (!m.ignoredByMap.empty()) warn(s.livelink + ": ignored by the map: " + joinNames(m.ignoredByMap));
-    for (const auto& n : m.notes) warn(s.livelink + ": " + n);
+    // Notes are matches worth a look (one channel on two halves, a map entry
+    // that matched nothing), not failures.
+    if (!quiet)
+      for (const auto& n : m.notes) std::fprintf(stderr, "[facetransfer] note: %s: %s\n", s.livelink.c_str(), n.c_str());
     seqStore = liveLinkSequence(take, m, poseNames.size());
     seq = &seqStore;
   } else if (vertexSource) {

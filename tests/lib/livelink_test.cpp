@@ -66,7 +66,7 @@ TEST(LiveLink, NormalizerMakesTheThreeSpellingsOneKey) {
   EXPECT_EQ(normalizeShapeName("Left"), "left");  // a side needs a stem
 }
 
-TEST(LiveLink, All52ArkitChannelsMapOntoTheIctBase) {
+TEST(LiveLink, ArkitChannelsDriveEveryIctPoseAndOnlyTongueOutIsLeft) {
   const std::string ict = test::ictDir();
   if (ict.empty()) GTEST_SKIP() << "../shared/data/ict is absent: ICT-FaceKit name mapping not checked";
   const auto poses = stems(ict + "/base/shapes");
