@@ -6,11 +6,14 @@ add_library(facetransfer_core STATIC
   src/eval.cpp
   src/gltf_io.cpp
   src/landmarks.cpp
+  src/livelink.cpp
   src/matching.cpp
   src/mesh.cpp
   src/mesh_io.cpp
   src/normalize.cpp
   src/obj_io.cpp
+  src/obj_sequence.cpp
+  src/point_cache.cpp
   src/progress.cpp
   src/regions.cpp
   src/regions_fmm.cpp
