@@ -5,7 +5,7 @@
 // surface. Prints one row per case, variant and method. Not part of ctest.
 //
 //   build/bin/facetransfer_accuracy [--shared DIR] [--methods registration,vertex,cluster]
-//                                   [--cases a,b] [--variants plain,stretch,noise]
+//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,noise]
 //                                   [--stiffness-start A] [--stiffness-end A] [--steps N]
 //                                   [--iterations N] [--landmark-weight W] [--motion-scale similarity|affine|auto]
 #include "facetransfer/base_model.h"
@@ -65,13 +65,13 @@ Case loadCase(const std::string& dir) {
 
 // x -> centre + S (x - centre) on the neutral and on every truth shape, so the
 // truth motion is stretched exactly as the face is.
-Case stretched(const Case& in) {
+Case stretched(const Case& in, const Vec3& factors, const std::string& tag) {
   Case c = in;
-  c.name += "+stretch";
+  c.name += "+" + tag;
   Vec3 centre = Vec3::Zero();
   for (const Vec3& p : in.target.positions) centre += p;
   centre /= static_cast<double>(in.target.positions.size());
-  const Eigen::Matrix3d S = Eigen::Vector3d(0.92, 1.18, 1.0).asDiagonal();
+  const Eigen::Matrix3d S = factors.asDiagonal();
   auto f = [&](Points& pts) {
     for (Vec3& p : pts) p = centre + S * (p - centre);
   };
@@ -182,7 +182,7 @@ int main(int argc, char** argv) {
     else if (a == "--motion-scale")
       gTuning.motionScale = v == "similarity" ? MotionScale::Similarity : v == "affine" ? MotionScale::Affine : MotionScale::Auto;
     else {
-      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,noise]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,noise]\n", argv[0]);
       return 2;
     }
   }
@@ -200,7 +200,12 @@ int main(int argc, char** argv) {
     for (const auto& name : cases) {
       const Case c = loadCase(ict + "/targets/" + name);
       for (const auto& variant : variants) {
-        const Case v = variant == "stretch" ? stretched(c) : variant == "noise" ? noisy(c, 7) : c;
+        // "stretch": longer, not wider (the example); "stretch-xy":
+        // narrower and longer at once, where identity and stretch mix.
+        const Case v = variant == "stretch"      ? stretched(c, Vec3(1.0, 1.2, 1.0), variant)
+                       : variant == "stretch-xy" ? stretched(c, Vec3(0.92, 1.18, 1.0), variant)
+                       : variant == "noise"      ? noisy(c, 7)
+                                                 : c;
         for (const auto& m : methods) run(base, bl, v, m);
       }
     }

@@ -4,7 +4,7 @@
 # ../shared/data (real faces) skip with a message when it is absent.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh
+bash scripts/install-deps.sh --test-tools
 bash scripts/build.sh
 (cd build && ctest --output-on-failure -j2 --timeout 900)
 bash packaging/test-package.sh build

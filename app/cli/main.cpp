@@ -61,7 +61,7 @@ struct InputGuard {
 
 struct PairArgs {
   std::string base, baseShapes, baseLandmarks, target, targetLandmarks;
-  std::string method = "vertex", match = "surface", geodesic = "fmm", motionScale = "auto";
+  std::string method = "registration", match = "surface", geodesic = "fmm", motionScale = "auto";
   int smoothDepth = 0;
   bool noEyelid = false;
   ClusterParams cluster;

@@ -213,6 +213,7 @@ QWidget* MainWindow::buildSettingsPanel() {
   auto* box = new QGroupBox(tr("Transfer settings"));
   auto* form = new QFormLayout(box);
   method_ = new QComboBox;
+  method_->addItem(tr("Registration (dense fit, most accurate)"), int(ft::Method::Registration));
   method_->addItem(tr("Vertex (§4, detail)"), int(ft::Method::Vertex));
   method_->addItem(tr("Cluster (§3, smooth)"), int(ft::Method::Cluster));
   form->addRow(tr("Method"), method_);
@@ -254,7 +255,7 @@ QWidget* MainWindow::buildSettingsPanel() {
     for (QWidget* w : {static_cast<QWidget*>(radius_), static_cast<QWidget*>(a_),
                        static_cast<QWidget*>(b_), static_cast<QWidget*>(p_)})
       w->setEnabled(cluster);
-    eyelid_->setEnabled(!cluster);
+    eyelid_->setEnabled(method_->currentData().toInt() == int(ft::Method::Vertex));
   });
   return box;
 }
@@ -826,6 +827,7 @@ void MainWindow::writeSettingsWidgets() {
   for (QWidget* w : {static_cast<QWidget*>(radius_), static_cast<QWidget*>(a_),
                      static_cast<QWidget*>(b_), static_cast<QWidget*>(p_)})
     w->setEnabled(cluster);
+  eyelid_->setEnabled(s.method == ft::Method::Vertex);
 }
 
 bool MainWindow::setupRunning() const { return watcher_.isRunning(); }

@@ -298,6 +298,7 @@ void Project::fromJson(const std::string& text, const QString& file, const QStri
     if (j.contains("settings")) {
       const auto& js = j["settings"];
       ft::Settings s;
+      // Projects written before the registration method existed meant "vertex".
       s.method = ft::methodFromString(js.value("method", "vertex"));
       s.cluster.radius = js.value("radius", s.cluster.radius);
       s.cluster.a = js.value("a", s.cluster.a);

@@ -145,8 +145,9 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     const auto tM = std::chrono::steady_clock::now();
     if (targetSide) baseIndex.build(X);
     const Points xNormals = vertexNormals(X, btris);
-    parallelFor(n, [&](size_t i) { bh[i] = targetIndex.closest(X[i], bSide[i]); }, 512);
-    if (targetSide) parallelFor(m, [&](size_t j) { th[j] = baseIndex.closest(T[j], tSide[j]); }, 512);
+    parallelFor(n, [&](size_t i) { bh[i] = targetIndex.closest(X[i], bSide[i], &xNormals[i], cosMax); }, 512);
+    if (targetSide)
+      parallelFor(m, [&](size_t j) { th[j] = baseIndex.closest(T[j], tSide[j], &targetNormals[j], cosMax); }, 512);
     std::vector<double> bd;
     for (size_t i = 0; i < n; ++i) {
       const SurfaceHit& h = bh[i];
@@ -171,6 +172,10 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   // stretched along one axis is met before any local bending is asked for.
   Eigen::Matrix3d affineLinear = Eigen::Matrix3d::Identity();
   for (int it = 0; it < prm.affineIterations; ++it) {
+    // The landmarks lead at first (their affine fit meets a stretched face
+    // that closest points alone would slide past) and hand over to the surfaces.
+    const double lead = prm.affineIterations > 1 ? 1.0 - double(it) / (prm.affineIterations - 1) : 0.0;
+    const double landmarkWeight = prm.landmarkWeight * std::pow(100.0, lead);
     findMatches(true);
     Eigen::Matrix4d N = Eigen::Matrix4d::Zero();
     Eigen::Matrix<double, 4, 3> r = Eigen::Matrix<double, 4, 3>::Zero();
@@ -188,8 +193,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
         add(hom(l[0] * B[t[0]] + l[1] * B[t[1]] + l[2] * B[t[2]]), T[j], targetWeight);
       }
     for (size_t k = 0; k < bIn.keyPoints.size(); ++k)
-      add(hom(B[static_cast<size_t>(bIn.keyPoints[k])]), T[static_cast<size_t>(tIn.keyPoints[k])],
-          prm.landmarkWeight);
+      add(hom(B[static_cast<size_t>(bIn.keyPoints[k])]), T[static_cast<size_t>(tIn.keyPoints[k])], landmarkWeight);
     const Eigen::Matrix<double, 4, 3> A = N.ldlt().solve(r);  // x' = A^T [x; 1]
     affineLinear = A.topRows<3>().transpose();
     const Vec3 shift = A.row(3).transpose();
@@ -257,7 +261,8 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   out.targetToBase.weight.resize(m);
   std::vector<double> res(m);
   parallelFor(m, [&](size_t j) {
-    const SurfaceHit h = baseIndex.closest(T[j], tSide[j]);
+    SurfaceHit h = baseIndex.closest(T[j], tSide[j], &targetNormals[j], 0.0);
+    if (h.tri < 0) h = baseIndex.closest(T[j], tSide[j]);
     out.targetToBase.vertex[j] = btris[static_cast<size_t>(h.tri)];
     out.targetToBase.weight[j] = h.bary;
     res[j] = std::sqrt(h.dist2);

@@ -50,13 +50,13 @@ void SurfaceIndex::build(const Points& positions) {
   }
 }
 
-SurfaceHit SurfaceIndex::closest(const Vec3& p, int side) const {
+SurfaceHit SurfaceIndex::closest(const Vec3& p, int side, const Vec3* normal, double cosMax) const {
   const int excluded = oppositeSide(side);
   const PointTree& tree = *trees_[static_cast<size_t>(excluded)];
   const Points& x = *positions_;
   // On a face mesh the closest surface point lies on a triangle around one of
   // the few nearest vertices.
-  constexpr size_t K = 6;
+  constexpr size_t K = 8;
   int ids[K];
   double d2[K];
   const size_t found = tree.nearest(p, K, ids, d2);
@@ -69,6 +69,11 @@ SurfaceHit SurfaceIndex::closest(const Vec3& p, int side) const {
       if (excluded != NoSide &&
           (sides_[t[0]] == excluded || sides_[t[1]] == excluded || sides_[t[2]] == excluded))
         continue;
+      if (normal) {
+        const Vec3 fn = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
+        const double len = fn.norm();
+        if (!(len > 0) || fn.dot(*normal) < cosMax * len) continue;
+      }
       const auto w = closestOnTriangle(p, x[t[0]], x[t[1]], x[t[2]]);
       const Vec3 q = w[0] * x[t[0]] + w[1] * x[t[1]] + w[2] * x[t[2]];
       const double d = (q - p).squaredNorm();

@@ -35,8 +35,10 @@ public:
   /// (Re)indexes the surface at these vertex positions; topology is kept.
   void build(const Points& positions);
 
-  /// The closest surface point to p allowed for a query from `side`.
-  SurfaceHit closest(const Vec3& p, int side) const;
+  /// The closest surface point to p allowed for a query from `side`. With a
+  /// `normal`, only triangles facing within acos(cosMax) of it count, so a
+  /// point on a lid finds the lid, not the fold behind it.
+  SurfaceHit closest(const Vec3& p, int side, const Vec3* normal = nullptr, double cosMax = -1) const;
 
   const std::vector<std::array<int, 3>>& tris() const { return *tris_; }
   /// True for vertices on a boundary edge (mouth, eyes, neck cut).

@@ -47,10 +47,19 @@ TEST(Demo, BaseHasEightPosesOnItsVertices) {
 
 TEST(Demo, VertexMethodIsAccurateOnBothTargets) {
   // Measured 0.075 (mm, rotated target) and 0.139 (coarse target).
-  const EvalResult a = run("target", Settings{});
-  const EvalResult b = run("target_coarse", Settings{});
+  const EvalResult a = run("target", test::vertexMethod());
+  const EvalResult b = run("target_coarse", test::vertexMethod());
   EXPECT_LT(a.pooled.eRel, 0.10);
   EXPECT_LT(b.pooled.eRel, 0.18);
+}
+
+TEST(Demo, RegistrationMethodBeatsTheVertexMethodOnBothTargets) {
+  // Measured 0.038 and 0.054 (vertex method: 0.075 and 0.139).
+  const EvalResult a = run("target", Settings{});
+  const EvalResult b = run("target_coarse", Settings{});
+  EXPECT_LT(a.pooled.eRel, 0.05);
+  EXPECT_LT(b.pooled.eRel, 0.07);
+  EXPECT_LT(a.pooled.eRel, run("target", test::vertexMethod()).pooled.eRel);
 }
 
 TEST(Demo, ClusterMethodMovesButLessAccurately) {
@@ -58,7 +67,7 @@ TEST(Demo, ClusterMethodMovesButLessAccurately) {
   s.method = Method::Cluster;
   const EvalResult r = run("target", s);
   EXPECT_LT(r.pooled.eRel, 1.0);
-  EXPECT_GT(r.pooled.eRel, run("target", Settings{}).pooled.eRel);
+  EXPECT_GT(r.pooled.eRel, run("target", test::vertexMethod()).pooled.eRel);
 }
 
 TEST(Demo, FastMarchingRegionsAgreeWithExactGeodesics) {

@@ -8,6 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 using namespace ft;
 
 namespace {
@@ -28,10 +31,31 @@ const IctBase& ictBase() {
   return b;
 }
 
-EvalResult runCase(const std::string& name, const Settings& s) {
+// Every landmark and scale point moved to a vertex about 3 mm away (on the
+// ICT base's 146 mm face length, scaled to the target's own).
+Landmarks jittered(const Mesh& target, Landmarks l, unsigned seed) {
+  const auto& P = target.positions;
+  const double r = 3.0 / 146.0 * (P[static_cast<size_t>(l.forehead)] - P[static_cast<size_t>(l.chin)]).norm();
+  std::mt19937 rng(seed);
+  auto move = [&](int v) {
+    std::vector<int> ring;
+    for (size_t u = 0; u < P.size(); ++u) {
+      const double d = (P[u] - P[static_cast<size_t>(v)]).norm();
+      if (d > 0.75 * r && d < 1.25 * r) ring.push_back(static_cast<int>(u));
+    }
+    return ring.empty() ? v : ring[std::uniform_int_distribution<size_t>(0, ring.size() - 1)(rng)];
+  };
+  for (int& v : l.vertex) v = move(v);
+  l.forehead = move(l.forehead);
+  l.chin = move(l.chin);
+  return l;
+}
+
+EvalResult runCase(const std::string& name, const Settings& s, unsigned jitterSeed = 0) {
   const std::string dir = test::ictDir() + "/targets/" + name;
   const Mesh target = readMesh(dir + "/neutral.obj");
-  const Landmarks tl = readLandmarks(dir + "/landmarks.json", target);
+  Landmarks tl = readLandmarks(dir + "/landmarks.json", target);
+  if (jitterSeed) tl = jittered(target, tl, jitterSeed);
   const IctBase& b = ictBase();
   const TransferSetup setup(b.base.neutral, b.lms, target, tl, s);
   const EvalCase c = loadEvalCase(dir);
@@ -51,6 +75,19 @@ struct Threshold {
   double vertexMax;
 };
 
+double eRelOf(const EvalResult& r, const std::string& expression) {
+  for (const auto& row : r.rows)
+    if (row.expression == expression) return row.eRel;
+  ADD_FAILURE() << "no " << expression << " in the case";
+  return 1.0;
+}
+
+Settings registrationSettings() {
+  Settings s;
+  s.method = Method::Registration;
+  return s;
+}
+
 class IctCases : public ::testing::TestWithParam<Threshold> {
 protected:
   void SetUp() override {
@@ -62,7 +99,7 @@ protected:
 
 TEST_P(IctCases, VertexMethodMeetsTheIssueThreshold) {
   const auto& t = GetParam();
-  const EvalResult r = runCase(t.name, Settings{});
+  const EvalResult r = runCase(t.name, test::vertexMethod());
   std::printf("%s vertex: pooled E_rel %.3f over %zu shapes\n", t.name, r.pooled.eRel, r.rows.size());
   EXPECT_LE(r.pooled.eRel, t.vertexMax);
   EXPECT_GT(r.pooled.eRel, 0.0);
@@ -75,6 +112,24 @@ TEST_P(IctCases, ClusterMethodRunsWithDefaultsAndMovesTheFace) {
   const EvalResult r = runCase(GetParam().name, s);
   std::printf("%s cluster: pooled E_rel %.3f\n", GetParam().name, r.pooled.eRel);
   EXPECT_LT(r.pooled.eRel, 1.0);
+}
+
+// Issue 7's bar for the registration method on the shared cases.
+TEST_P(IctCases, RegistrationMeetsIssue7OnPooledBlinksAndJaw) {
+  const EvalResult r = runCase(GetParam().name, registrationSettings());
+  std::printf("%s registration: pooled E_rel %.3f, eyeBlink_L %.3f, eyeBlink_R %.3f, jawOpen %.3f\n",
+              GetParam().name, r.pooled.eRel, eRelOf(r, "eyeBlink_L"), eRelOf(r, "eyeBlink_R"), eRelOf(r, "jawOpen"));
+  EXPECT_LE(r.pooled.eRel, 0.06);
+  EXPECT_LE(eRelOf(r, "eyeBlink_L"), 0.15);
+  EXPECT_LE(eRelOf(r, "eyeBlink_R"), 0.15);
+  EXPECT_LE(eRelOf(r, "jawOpen"), 0.08);
+}
+
+TEST_P(IctCases, RegistrationBarelyMovesWhenEveryLandmarkIsOff3mm) {
+  const double clean = runCase(GetParam().name, registrationSettings()).pooled.eRel;
+  const double noisy = runCase(GetParam().name, registrationSettings(), 7).pooled.eRel;
+  std::printf("%s registration: pooled E_rel %.3f, with landmarks moved ~3 mm %.3f\n", GetParam().name, clean, noisy);
+  EXPECT_LT(std::abs(noisy - clean), 0.01);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, IctCases,

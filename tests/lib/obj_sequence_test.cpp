@@ -139,7 +139,7 @@ TEST(ObjSequence, BadFoldersAreInputErrorsNamingTheFileOrFolder) {
 TEST(ObjSequence, VertexKeysMoveAwayFromTheRestNotFromTheFirstFrame) {
   Landmarks l;
   const Mesh face = test::slitFace(20, 24, &l);
-  const TransferSetup setup(face, l, face, l, Settings{});  // base = target: the transfer is the identity
+  const TransferSetup setup(face, l, face, l, test::vertexMethod());  // base = target: the transfer is the identity
   Sequence s;
   s.rest = face.positions;
   Points k0 = face.positions, k1 = face.positions;

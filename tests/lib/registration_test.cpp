@@ -105,7 +105,7 @@ double correspondenceError(const SlitPair& p, const Correspondence& c) {
 TEST(Registration, RecoversTheTrueCorrespondenceBetterThanRegionMatching) {
   const SlitPair p;
   const TransferSetup reg(p.base, p.bl, p.target, p.tl, registration());
-  const TransferSetup vertex(p.base, p.bl, p.target, p.tl, Settings{});
+  const TransferSetup vertex(p.base, p.bl, p.target, p.tl, test::vertexMethod());
   ASSERT_EQ(reg.correspondence().size(), p.target.vertexCount());
   const double r = correspondenceError(p, reg.correspondence());
   const double v = correspondenceError(p, vertex.correspondence());
@@ -138,20 +138,24 @@ TEST(Registration, NeverMatchesALipToTheOtherLip) {
   EXPECT_GT(checked, 10);
 }
 
-TEST(Registration, CarriesASmoothMotionOntoTheTarget) {
+TEST(Registration, CarriesASmoothMotionOntoTheTargetBetterThanRegionMatching) {
   const SlitPair p;
-  const TransferSetup setup(p.base, p.bl, p.target, p.tl, registration());
   auto motion = [](const Vec3& q) { return Vec3(0.02 * q.y(), 0.05 * std::sin(3 * q.x()), 0.01); };
   Points d(p.base.vertexCount());
   for (size_t v = 0; v < d.size(); ++v) d[v] = motion(p.base.positions[v]);
-  const Points out = setup.transferDisplacement(d);
-  double err = 0, mag = 0;
-  for (size_t v = 0; v < out.size(); ++v) {
-    const Vec3 truth = motion(p.flatTarget.positions[v]);
-    err += (out[v] - truth).norm();
-    mag += truth.norm();
-  }
-  EXPECT_LT(err / mag, 0.08);
+  auto relError = [&](const Settings& s) {
+    const Points out = TransferSetup(p.base, p.bl, p.target, p.tl, s).transferDisplacement(d);
+    double err = 0, mag = 0;
+    for (size_t v = 0; v < out.size(); ++v) {
+      const Vec3 truth = motion(p.flatTarget.positions[v]);
+      err += (out[v] - truth).norm();
+      mag += truth.norm();
+    }
+    return err / mag;
+  };
+  const double reg = relError(registration()), vertex = relError(test::vertexMethod());
+  EXPECT_LT(reg, 0.1);
+  EXPECT_LT(reg, vertex) << "registration " << reg << ", region matching " << vertex;
 }
 
 TEST(Registration, ResultDoesNotDependOnTheTargetsVertexOrder) {

@@ -3,6 +3,7 @@
 #pragma once
 #include "facetransfer/landmarks.h"
 #include "facetransfer/mesh.h"
+#include "facetransfer/transfer.h"
 
 #include <string>
 
@@ -25,6 +26,13 @@ Mesh gridMesh(int nx, int ny, double w, double h, bool uv = false);
 /// the lips are close in space but far apart along the surface. `lms` gets
 /// 14 spread landmarks with upper lip = slit top, lower lip = slit bottom.
 Mesh slitFace(int nx, int ny, Landmarks* lms = nullptr);
+
+/// METHOD.md's vertex method (the default is the registration method).
+inline Settings vertexMethod() {
+  Settings s;
+  s.method = Method::Vertex;
+  return s;
+}
 
 /// A random permutation of 0..n-1 (fixed seed).
 std::vector<int> permutation(size_t n, unsigned seed);

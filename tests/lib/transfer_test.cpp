@@ -31,7 +31,7 @@ class BothMatchModes : public ::testing::TestWithParam<MatchMode> {};
 TEST_P(BothMatchModes, BaseEqualsTargetMatchesEveryVertexToItself) {
   Landmarks l;
   const Mesh m = test::slitFace(30, 36, &l);
-  Settings s;
+  Settings s = test::vertexMethod();
   s.match = GetParam();
   const TransferSetup setup(m, l, m, l, s);
   const auto& c = setup.correspondence();
@@ -62,8 +62,8 @@ TEST(Transfer, PermutedTargetGivesThePermutedResult) {
   tl1.forehead = perm[tl.forehead];
   tl1.chin = perm[tl.chin];
   const Points d = expression(base, bl);
-  const Points a = TransferSetup(base, bl, target0, tl, Settings{}).transferDisplacement(d);
-  const Points b = TransferSetup(base, bl, target1, tl1, Settings{}).transferDisplacement(d);
+  const Points a = TransferSetup(base, bl, target0, tl, test::vertexMethod()).transferDisplacement(d);
+  const Points b = TransferSetup(base, bl, target1, tl1, test::vertexMethod()).transferDisplacement(d);
   for (size_t v = 0; v < a.size(); ++v) EXPECT_LT((a[v] - b[perm[v]]).norm(), 1e-12) << v;
 }
 
@@ -76,7 +76,7 @@ TEST(Transfer, RotatedScaledTranslatedTargetGivesTheSameResultInItsOwnFrame) {
   Mesh moved = target;
   for (auto& p : moved.positions) p = 10.0 * (R * p) + Vec3(40, -120, 15);
   const Points d = expression(base, bl);
-  for (Method method : {Method::Vertex, Method::Cluster}) {
+  for (Method method : {Method::Registration, Method::Vertex, Method::Cluster}) {
     Settings s;
     s.method = method;
     const Points a = TransferSetup(base, bl, target, tl, s).transferDisplacement(d);
@@ -105,7 +105,7 @@ TEST(Transfer, EyelidCorrectionScalesLidRegionsByTheGapRatio) {
     if (d < best) best = d, lower = static_cast<int>(v);
   }
   tl.vertex[lm::LowerRightEyelid] = lower;
-  const TransferSetup setup(base, bl, target, tl, Settings{});
+  const TransferSetup setup(base, bl, target, tl, test::vertexMethod());
   const double gapB = (base.positions[bl.vertex[4]] - base.positions[bl.vertex[5]]).norm();
   const double gapT = (target.positions[tl.vertex[4]] - target.positions[tl.vertex[5]]).norm();
   // The common frame rescales the target a little; the ratio is taken there.
@@ -143,7 +143,7 @@ TEST(Transfer, ClusterMovesOnlyNearLandmarksAndNotAcrossTheMouth) {
 TEST(Transfer, SmoothingAveragesDisplacementOverRings) {
   Landmarks l;
   const Mesh m = test::slitFace(30, 36, &l);
-  Settings s;
+  Settings s = test::vertexMethod();
   s.smoothDepth = 1;
   const TransferSetup setup(m, l, m, l, s);
   Points d(m.vertexCount(), Vec3::Zero());
@@ -163,12 +163,12 @@ TEST(Transfer, BadInputIsRefusedWithTheFileNamed) {
   Landmarks bad = l;
   bad.vertex[3] = 123456;
   try {
-    TransferSetup(m, l, m, bad, Settings{});
+    TransferSetup(m, l, m, bad, test::vertexMethod());
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("target.obj"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("landmark 4"), std::string::npos);
   }
   Points wrong(3);
-  EXPECT_THROW(TransferSetup(m, l, m, l, Settings{}).transferDisplacement(wrong), InputError);
+  EXPECT_THROW(TransferSetup(m, l, m, l, test::vertexMethod()).transferDisplacement(wrong), InputError);
 }

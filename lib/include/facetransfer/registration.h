@@ -32,15 +32,15 @@ struct RegistrationParams {
   int affineIterations = 8;
   /// Bending stiffness relative to one data point, from stiff (the affine fit
   /// barely bends) to loose (follows the target), in geometric steps.
-  double stiffnessStart = 6000, stiffnessEnd = 600;
+  double stiffnessStart = 6000, stiffnessEnd = 1200;
   int stiffnessSteps = 8;
-  int iterationsPerStep = 3;
+  int iterationsPerStep = 5;
   /// Landmark weight relative to one data point, at the first step. It
   /// decays as (stiffness ratio)^landmarkDecay, so landmarks start the fit
   /// and the surfaces finish it: misplaced landmarks then matter little.
   double landmarkWeight = 50, landmarkDecay = 2;
   /// Weight of a base boundary vertex pulled onto the target's boundary.
-  double boundaryWeight = 1;
+  double boundaryWeight = 5;
   /// Weight of the target-to-base closest points in the affine fit (per
   /// target vertex, relative to the base-to-target ones after both are
   /// normalized by vertex count).

@@ -30,7 +30,7 @@ struct ClusterParams {
 };
 
 struct Settings {
-  Method method = Method::Vertex;
+  Method method = Method::Registration;  // the most accurate (facetransfer_accuracy)
   ClusterParams cluster;
   MatchMode match = MatchMode::Surface;
   // Fast marching agrees with CGAL's exact regions on >99.5% of vertices and gives
