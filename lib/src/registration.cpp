@@ -18,7 +18,7 @@
 #include "surface_index.h"
 
 #include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
+#include <Eigen/CholmodSupport>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -208,7 +208,9 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   // system matrix only changes with the stiffness: one factorization per step,
   // back-substitutions for the iterations within it.
   const SpMat K = bendingMatrix(n, btris);
-  Eigen::SimplicialLDLT<SpMat> solver;
+  // CHOLMOD's supernodal factorization: the bending system has wide fill,
+  // where it is several times faster than Eigen's simplicial one.
+  Eigen::CholmodSupernodalLLT<SpMat> solver;
   const int steps = std::max(1, prm.stiffnessSteps);
   const int total = steps * prm.iterationsPerStep;
   for (int step = 0; step < steps; ++step) {
