@@ -26,4 +26,7 @@ add_test(NAME gltf_validator
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/gltf_validator_test.sh $<TARGET_FILE:facetransfer>
           ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/interop)
 set_tests_properties(gltf_validator PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS interop)
+if(TARGET facetransfer_render)
+  add_subdirectory(render)
+endif()
 add_subdirectory(gui)

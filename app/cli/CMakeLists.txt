@@ -1,5 +1,10 @@
 add_executable(facetransfer main.cpp)
 target_link_libraries(facetransfer PRIVATE facetransfer_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+if(TARGET facetransfer_render)
+  # eval --heatmap; every other subcommand still runs without a display.
+  target_link_libraries(facetransfer PRIVATE facetransfer_render)
+  target_compile_definitions(facetransfer PRIVATE FT_HAVE_HEATMAP)
+endif()
 target_compile_options(facetransfer PRIVATE -Wall -Wextra)
 target_compile_definitions(facetransfer PRIVATE FACETRANSFER_VERSION="${FACETRANSFER_VERSION_STRING}")
 install(TARGETS facetransfer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

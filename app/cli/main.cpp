@@ -11,6 +11,10 @@
 #include "facetransfer/timeline.h"
 #include "facetransfer/transfer.h"
 
+#ifdef FT_HAVE_HEATMAP
+#include "heatmap.h"
+#endif
+
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -400,9 +404,93 @@ int runSequence(const PairArgs& a, const std::string& timelinePath, const std::s
 
 // --- eval ---------------------------------------------------------------
 
-int runEval(const std::string& caseDir, const std::string& predDir, const std::string& jsonOut) {
-  const EvalCase c = loadEvalCase(caseDir);
-  const EvalResult r = evaluateDir(c, predDir);
+struct EvalArgs {
+  std::string caseDir, predDir, json, heatmapDir, targetLandmarks;
+  double heatmapMax = 0;  // 0: the default scale
+};
+
+#ifdef FT_HAVE_HEATMAP
+// One PNG per expression, all on one colour scale so they compare.
+void writeHeatmaps(const EvalArgs& a, const EvalCase& c, const std::map<std::string, Points>& preds,
+                   const EvalResult& r, const InputGuard& guard) {
+  std::error_code ec;
+  fs::create_directories(a.heatmapDir, ec);
+  if (!fs::is_directory(a.heatmapDir)) throw InputError(a.heatmapDir, "cannot create the heatmap folder");
+  const Mesh mesh = readMesh(c.dir + "/neutral.obj");
+  if (mesh.vertexCount() != c.neutral.size())
+    throw InputError(c.dir + "/neutral.obj", "reads as a mesh of a different vertex count");
+  ftrender::ViewFrame view;  // +z forward, +y up when there are no landmarks
+  if (!a.targetLandmarks.empty()) {
+    try {
+      view = ftrender::faceFrame(mesh.positions, readLandmarks(a.targetLandmarks, mesh));
+    } catch (const InputError& e) {
+      throw InputError(a.targetLandmarks, e.problem());
+    }
+  }
+  std::map<std::string, std::vector<double>> errors;
+  std::vector<double> pooled, motion;
+  for (const auto& name : c.expressions) {
+    const Points truth = c.truth(name);
+    errors[name] = vertexErrors(c, truth, preds.at(name));
+    for (size_t i = 0; i < truth.size(); ++i)
+      if (c.mask[i]) {
+        pooled.push_back(errors[name][i]);
+        motion.push_back((truth[i] - c.neutral[i]).norm());
+      }
+  }
+  const bool given = a.heatmapMax > 0;
+  const double maxError = given ? a.heatmapMax : ftrender::defaultErrorScale(pooled, motion);
+  auto progress = stderrProgress();
+  progress("render heatmaps", 0);
+  ftrender::HeatmapRenderer renderer;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "|prediction - truth| per vertex; grey: outside the face mask; top of the bar: %s",
+                given ? "--heatmap-max" : "95th percentile of all expressions' errors");
+  const std::string subtitle = buf;
+  for (const auto& row : r.rows) {
+    ftrender::HeatmapPicture pic;
+    pic.mesh = &mesh;
+    pic.positions = mesh.positions;
+    pic.errors = errors[row.expression];
+    pic.mask = c.mask;
+    pic.maxError = maxError;
+    if (std::isfinite(row.eRel)) std::snprintf(buf, sizeof buf, "%s    E_rel %.3f", row.expression.c_str(), row.eRel);
+    else std::snprintf(buf, sizeof buf, "%s    E_rel n/a (no motion)", row.expression.c_str());
+    pic.title = buf;
+    pic.subtitle = subtitle;
+    pic.barTitle = ftrender::errorBarTitle(c.units);
+    pic.view = view;
+    const std::string out = (fs::path(a.heatmapDir) / (row.expression + ".png")).string();
+    guard.check(out);
+    renderer.writePng(pic, out);
+  }
+  if (!quiet)
+    std::fprintf(stderr, "[facetransfer] wrote %zu heatmap(s) to %s, colour bar 0 to %.4g %s\n", r.rows.size(),
+                 a.heatmapDir.c_str(), maxError, c.units.empty() ? "(mesh units)" : c.units.c_str());
+}
+#endif
+
+int runEval(const EvalArgs& a) {
+  if (!a.heatmapDir.empty()) {
+#ifdef FT_HAVE_HEATMAP
+    // Before any work: without an X server VTK would abort the process.
+    const std::string why = ftrender::offscreenUnavailableReason();
+    if (!why.empty()) throw InputError("", "--heatmap needs a display; run under xvfb-run (" + why + ")");
+#else
+    throw InputError("", "--heatmap is not available: this facetransfer was built without VTK");
+#endif
+  }
+  const EvalCase c = loadEvalCase(a.caseDir);
+  InputGuard guard;
+  for (const char* f : {"/neutral.obj", "/face_mask.txt"}) guard.add(c.dir + f);
+  for (const auto& name : c.expressions) {
+    guard.add(c.dir + "/truth/" + name + ".obj");
+    guard.add(a.predDir + "/" + name + ".obj");
+  }
+  guard.add(a.targetLandmarks);
+  if (!a.json.empty()) guard.check(a.json);
+  const std::map<std::string, Points> preds = readPredictions(c, a.predDir);
+  const EvalResult r = evaluate(c, preds);
   size_t width = 6;
   for (const auto& row : r.rows) width = std::max(width, row.expression.size());
   for (const auto& row : r.rows)
@@ -410,10 +498,11 @@ int runEval(const std::string& caseDir, const std::string& predDir, const std::s
                 row.expression.c_str(), row.eRel, row.meanAbs, row.p95Abs, row.maxAbs);
   std::printf("pooled E_rel=%.3f mean_abs=%.4f p95_abs=%.4f shapes=%zu\n", r.pooled.eRel, r.pooled.meanAbs,
               r.pooled.p95Abs, r.rows.size());
-  if (!jsonOut.empty()) {
+  std::fflush(stdout);
+  if (!a.json.empty()) {
     nlohmann::json j;
-    j["case"] = caseDir;
-    j["pred"] = predDir;
+    j["case"] = a.caseDir;
+    j["pred"] = a.predDir;
     auto rowJson = [](const EvalRow& e) {
       return nlohmann::json{{"expression", e.expression}, {"E_rel", e.eRel},   {"mean_abs", e.meanAbs},
                             {"p95_abs", e.p95Abs},        {"max_abs", e.maxAbs}, {"sum_err", e.sumErr},
@@ -422,8 +511,11 @@ int runEval(const std::string& caseDir, const std::string& predDir, const std::s
     j["pooled"] = rowJson(r.pooled);
     for (const auto& row : r.rows) j["per_expression"].push_back(rowJson(row));
     const std::string text = j.dump(1) + "\n";
-    writeFileAtomic(jsonOut, [&](std::ostream& o) { o << text; });
+    writeFileAtomic(a.json, [&](std::ostream& o) { o << text; });
   }
+#ifdef FT_HAVE_HEATMAP
+  if (!a.heatmapDir.empty()) writeHeatmaps(a, c, preds, r, guard);
+#endif
   return 0;
 }
 
@@ -471,11 +563,21 @@ int main(int argc, char** argv) {
   sequence->add_option("--start-frame", seqOpt.startFrame, "Number of the first frame")->capture_default_str();
   sequence->add_option("--padding", seqOpt.padding, "Zero padding of frame numbers")->check(CLI::Range(1, 9))->capture_default_str();
 
-  std::string eCase, ePred, eJson;
+  EvalArgs eArgs;
   auto* eval = app.add_subcommand("eval", "Score predictions against a ground-truth case (E_rel, as in shared/data/ict/README.md)");
-  eval->add_option("--case", eCase, "Case folder: neutral.obj, face_mask.txt, truth/")->required();
-  eval->add_option("--pred", ePred, "Folder of <expression>.obj predictions")->required();
-  eval->add_option("--json", eJson, "Also write the numbers as JSON");
+  eval->add_option("--case", eArgs.caseDir, "Case folder: neutral.obj, face_mask.txt, truth/")->required();
+  eval->add_option("--pred", eArgs.predDir, "Folder of <expression>.obj predictions")->required();
+  eval->add_option("--json", eArgs.json, "Also write the numbers as JSON");
+  auto* heatOpt = eval->add_option("--heatmap", eArgs.heatmapDir,
+                                   "Also write <expression>.png here: the per-vertex error on the target's neutral, "
+                                   "front view, with a colour bar (renders with VTK: needs an X display or xvfb-run)");
+  eval->add_option("--heatmap-max", eArgs.heatmapMax,
+                   "Top of the heatmaps' colour bar in the mesh's units (default: the 95th percentile of the "
+                   "errors over all expressions)")
+      ->check(CLI::PositiveNumber)->needs(heatOpt);
+  eval->add_option("--target-landmarks", eArgs.targetLandmarks,
+                   "Landmarks of the case's neutral: the heatmaps then face the face (default: look along -z)")
+      ->needs(heatOpt);
 
   try {
     app.parse(argc, argv);
@@ -487,7 +589,7 @@ int main(int argc, char** argv) {
     if (*regions) return runRegions(rMesh, rLm, rOut, rPly, rAlgo);
     if (*transfer) return runTransfer(tArgs, poses, outDir, tGlb);
     if (*sequence) return runSequence(sArgs, timeline, animation, objSeq, sGlb, seqOpt);
-    if (*eval) return runEval(eCase, ePred, eJson);
+    if (*eval) return runEval(eArgs);
   } catch (const InputError& e) {
     std::fprintf(stderr, "facetransfer: error: %s\n", e.what());
     return 1;

@@ -1,9 +1,11 @@
 # The desktop app: a static library with the document, views and panels (so
 # the GUI tests link the same code) and a thin executable on top.
 find_package(Qt5 REQUIRED COMPONENTS Widgets Svg Test Concurrent)
-find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel FiltersCore FiltersSources
-  RenderingCore RenderingOpenGL2 InteractionStyle RenderingFreeType RenderingAnnotation
-  GUISupportQt IOImage)
+# VTK comes from app/CMakeLists.txt (one find_package for the app and the renderer).
+
+if(NOT TARGET facetransfer_render)
+  message(FATAL_ERROR "The app needs facetransfer_render (app/render): VTK's rendering modules and X11")
+endif()
 
 set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
@@ -22,7 +24,7 @@ add_library(facetransfer_gui STATIC
 target_include_directories(facetransfer_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(facetransfer_gui PRIVATE -Wall -Wextra)
 target_link_libraries(facetransfer_gui
-  PUBLIC facetransfer_core Qt5::Widgets Qt5::Svg Qt5::Concurrent ${VTK_LIBRARIES}
+  PUBLIC facetransfer_core facetransfer_render Qt5::Widgets Qt5::Svg Qt5::Concurrent ${VTK_LIBRARIES}
   PRIVATE nlohmann_json::nlohmann_json)
 set_target_properties(facetransfer_gui PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
