@@ -3,10 +3,12 @@
 #include "commands.h"
 #include "data_dir.h"
 #include "export.h"
+#include "heatmap.h"
 #include "landmark_panel.h"
 #include "timeline_widget.h"
 
 #include "facetransfer/error.h"
+#include "facetransfer/eval.h"
 #include "facetransfer/io.h"
 #include "facetransfer/sequence.h"
 
@@ -91,6 +93,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     if (preview_ == Preview::Time) updatePreview();
   });
   connect(&project_, &Project::modifiedChanged, this, &MainWindow::updateTitle);
+  connect(&project_, &Project::groundTruthChanged, this, [this] {
+    heatmapScale_ = -1;
+    updatePreview();
+  });
+  heatmapStatus_ = new QLabel;
+  heatmapStatus_->setObjectName(QStringLiteral("heatmapStatus"));
+  statusBar()->addPermanentWidget(heatmapStatus_);
 
   // Autosave every 30 s while modified, and shortly after each edit.
   autosaveTimer_.setInterval(30000);
@@ -410,6 +419,12 @@ void MainWindow::buildMenus() {
     const QString f = QFileDialog::getOpenFileName(this, tr("Target landmarks"), QString(), tr("Landmarks (*.json)"));
     if (!f.isEmpty()) importLandmarks(Model::Target, f);
   });
+  file->addAction(tr("Load ground &truth…"), this, [this] {
+    const QString d = QFileDialog::getExistingDirectory(
+        this, tr("Ground truth folder: truth/<pose>.obj, optional face_mask.txt"),
+        project_.targetPath().isEmpty() ? QString() : QFileInfo(project_.targetPath()).path());
+    if (!d.isEmpty()) loadGroundTruth(d);
+  });
   file->addSeparator();
   file->addAction(tr("&Export…"), this, [this] {
     ExportDialog d(&project_, this);
@@ -475,6 +490,12 @@ void MainWindow::buildMenus() {
   regionsAction_->setCheckable(true);
   regionsAction_->setToolTip(tr("Colour the 14 geodesic regions (METHOD.md §4.1) on both models"));
   connect(regionsAction_, &QAction::toggled, this, &MainWindow::setShowRegions);
+  heatmapAction_ = new QAction(tr("Error heatmap"), this);
+  heatmapAction_->setCheckable(true);
+  heatmapAction_->setEnabled(false);
+  heatmapAction_->setToolTip(tr("Colour the target by its distance to the ground truth at the previewed pose "
+                                "(File > Load ground truth; needs a setup and a pose with a truth)"));
+  connect(heatmapAction_, &QAction::toggled, this, &MainWindow::setShowErrorHeatmap);
   pickAction_ = new QAction(tr("Pick landmarks"), this);
   pickAction_->setCheckable(true);
   pickAction_->setChecked(true);
@@ -490,7 +511,7 @@ void MainWindow::buildMenus() {
   for (QAction* a : displayActions) tb->addAction(a), viewMenu->addAction(a);
   tb->addSeparator();
   viewMenu->addSeparator();
-  for (QAction* a : {regionsAction_, pickAction_}) tb->addAction(a), viewMenu->addAction(a);
+  for (QAction* a : {regionsAction_, heatmapAction_, pickAction_}) tb->addAction(a), viewMenu->addAction(a);
   viewMenu->addAction(playAction);
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
@@ -626,6 +647,28 @@ bool MainWindow::importLandmarks(Model m, const QString& file) {
   return true;
 }
 
+bool MainWindow::loadGroundTruth(const QString& dir) {
+  QApplication::setOverrideCursor(Qt::WaitCursor);
+  try {
+    project_.loadGroundTruth(dir);
+  } catch (const std::exception& e) {
+    QApplication::restoreOverrideCursor();
+    showError(tr("Cannot load the ground truth"), QString::fromStdString(e.what()));
+    return false;
+  }
+  QApplication::restoreOverrideCursor();
+  const ft::EvalCase* gt = project_.groundTruth();
+  int matched = 0;
+  for (const auto& name : project_.poseNames()) matched += project_.truthOf(name) != nullptr;
+  statusBar()->showMessage(tr("Ground truth: %1 shapes, %2 of them poses of the base; %3 of %4 vertices scored")
+                               .arg(gt->expressions.size())
+                               .arg(matched)
+                               .arg(std::count(gt->mask.begin(), gt->mask.end(), 1))
+                               .arg(gt->mask.size()),
+                           6000);
+  return true;
+}
+
 bool MainWindow::openProject(const QString& file) {
   QApplication::setOverrideCursor(Qt::WaitCursor);
   try {
@@ -706,6 +749,7 @@ void MainWindow::onTargetChanged() {
 }
 
 void MainWindow::onSetupChanged() {
+  heatmapScale_ = -1;
   refreshRegions();
   updatePreview();
 }
@@ -794,7 +838,72 @@ void MainWindow::updatePreview() {
     if (b) views_[0]->setPositions(b->neutral.positions);
     if (t) views_[1]->setPositions(t->positions);
   }
+  refreshHeatmap();
   renderBoth();
+}
+
+void MainWindow::setShowErrorHeatmap(bool on) {
+  if (heatmapAction_->isChecked() != on) heatmapAction_->setChecked(on);
+  refreshHeatmap();
+  views_[1]->render();
+}
+
+double MainWindow::errorHeatmapScale() {
+  if (heatmapScale_ >= 0) return heatmapScale_;
+  const ft::EvalCase* gt = project_.groundTruth();
+  const ft::BaseModel* b = project_.base();
+  const ft::Mesh* t = project_.target();
+  const auto& tp = project_.transferredPoses();
+  if (!gt || !b || !t || tp.size() != b->poses.size()) return 0;
+  std::vector<double> errors, motion;
+  for (size_t k = 0; k < b->poses.size(); ++k) {
+    const ft::Points* truth = project_.truthOf(b->poses[k].name);
+    if (!truth) continue;
+    const ft::Points pred = positionsPlus(t->positions, tp[k], 1.0);
+    const std::vector<double> e = ft::vertexErrors(*gt, *truth, pred);
+    for (size_t i = 0; i < e.size(); ++i)
+      if (gt->mask[i]) {
+        errors.push_back(e[i]);
+        motion.push_back(((*truth)[i] - t->positions[i]).norm());
+      }
+  }
+  if (errors.empty()) return 0;
+  heatmapScale_ = ftrender::defaultErrorScale(errors, motion);
+  return heatmapScale_;
+}
+
+void MainWindow::refreshHeatmap() {
+  if (!heatmapAction_) return;
+  const ft::BaseModel* b = project_.base();
+  const ft::Mesh* t = project_.target();
+  const ft::EvalCase* gt = project_.groundTruth();
+  const auto& tp = project_.transferredPoses();
+  const bool posePreview = preview_ == Preview::Pose && b && t && pose_ >= 0 && pose_ < int(b->poses.size()) &&
+                           tp.size() == b->poses.size();
+  const ft::Points* truth = posePreview && gt ? project_.truthOf(b->poses[size_t(pose_)].name) : nullptr;
+  heatmapAction_->setEnabled(truth != nullptr);
+  if (!truth || !heatmapAction_->isChecked()) {
+    views_[1]->clearErrorHeatmap();
+    heatmapStatus_->clear();
+    return;
+  }
+  // Truth at the previewed weight, as the prediction is: neutral + w (truth - neutral).
+  const double w = poseWeightValue_;
+  ft::Points scaledTruth(t->positions.size());
+  for (size_t i = 0; i < scaledTruth.size(); ++i) scaledTruth[i] = t->positions[i] + w * ((*truth)[i] - t->positions[i]);
+  const ft::Points pred = positionsPlus(t->positions, tp[size_t(pose_)], w);
+  const std::string& name = b->poses[size_t(pose_)].name;
+  const ft::EvalRow row = ft::scoreExpression(*gt, name, scaledTruth, pred);
+  const double top = errorHeatmapScale();
+  const std::string units = gt->units.empty() ? std::string("mesh units") : gt->units;
+  views_[1]->setErrorHeatmap(ft::vertexErrors(*gt, scaledTruth, pred), gt->mask, top,
+                             QString::fromStdString(ftrender::errorBarTitle(gt->units)));
+  const QString erel = std::isfinite(row.eRel) ? QString::number(row.eRel, 'f', 3) : tr("n/a");
+  heatmapStatus_->setText(tr("%1 vs ground truth: E_rel %2 at weight %3, max error %4 %5")
+                              .arg(QString::fromStdString(name), erel)
+                              .arg(w, 0, 'f', 2)
+                              .arg(row.maxAbs, 0, 'g', 3)
+                              .arg(QString::fromStdString(units)));
 }
 
 // === Setup on a worker

@@ -56,6 +56,8 @@ public:
   bool openProject(const QString& file);
   bool saveProject(const QString& file);
   bool importLandmarks(Model m, const QString& file);
+  /// A folder with truth/<pose>.obj (and optionally face_mask.txt) for the target.
+  bool loadGroundTruth(const QString& dir);
   /// Opens the demo project shipped in dataDir(); false when it is absent.
   bool openDemoProject();
 
@@ -80,6 +82,15 @@ public:
 
   // === Views
   void setShowRegions(bool on);
+  /// Colours the target by |transferred pose - truth| at the previewed pose
+  /// and weight. Available (the action enabled) only in pose preview, with a
+  /// setup and a truth for that pose; the E_rel goes to the status bar.
+  void setShowErrorHeatmap(bool on);
+  QAction* errorHeatmapAction() const { return heatmapAction_; }
+  /// The top of the heatmap's colour bar: defaultErrorScale over every pose
+  /// that has a truth, at weight 1, so colours compare across poses and a
+  /// lower weight looks cooler. 0 when there is nothing to score.
+  double errorHeatmapScale();
   void setCamerasLinked(bool on);
   /// Both views side by side as one image (vtkWindowToImageFilter).
   QImage renderViews();
@@ -116,6 +127,7 @@ private:
   void refreshGlyphs(Model m);
   void refreshRegions();
   void updatePreview();
+  void refreshHeatmap();
   void renderBoth();
   void syncCamera(int from);
   void readSettingsWidgets();
@@ -151,6 +163,9 @@ private:
 
   QAction* linkAction_ = nullptr;
   QAction* regionsAction_ = nullptr;
+  QAction* heatmapAction_ = nullptr;
+  QLabel* heatmapStatus_ = nullptr;
+  double heatmapScale_ = -1;  // < 0: to be computed
   QAction* pickAction_ = nullptr;
   QMenu* recentMenu_ = nullptr;
 

@@ -1,5 +1,7 @@
 #include "mesh_view.h"
 
+#include "heatmap.h"
+
 #include <QMouseEvent>
 #include <vtkActor.h>
 #include <vtkBillboardTextActor3D.h>
@@ -18,6 +20,8 @@
 #include <vtkProperty.h>
 #include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkLookupTable.h>
 #include <vtkSphereSource.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
@@ -118,6 +122,11 @@ vtkRenderer* MeshView::renderer() const { return renderer_; }
 void MeshView::setMesh(const ft::Mesh* mesh) {
   mesh_ = mesh;
   points_.fill(-1);
+  // Colours belong to the old mesh, even when the vertex count happens to match.
+  regionLabels_.clear();
+  heatErrors_.clear();
+  heatMask_.clear();
+  if (scalarBar_) scalarBar_->VisibilityOff();
   if (!mesh) {
     poly_->Initialize();
     positions_.clear();
@@ -141,6 +150,7 @@ void MeshView::setMesh(const ft::Mesh* mesh) {
   poly_->SetPolys(cells);
   positions_.clear();
   setPositions(mesh->positions);
+  updateColors();
   ft::Vec3 lo = mesh->positions.empty() ? ft::Vec3::Zero() : mesh->positions[0], hi = lo;
   for (const auto& p : mesh->positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   center_ = 0.5 * (lo + hi);
@@ -207,22 +217,68 @@ void MeshView::updateGlyphs() {
 }
 
 void MeshView::setRegions(const std::vector<int>& labels) {
+  regionLabels_ = labels;
+  updateColors();
+}
+
+void MeshView::setErrorHeatmap(const std::vector<double>& errors, const std::vector<char>& mask, double maxError,
+                               const QString& barTitle) {
+  heatErrors_ = errors;
+  heatMask_ = mask;
+  // A new bar only when its scale or title changes, not on every step of
+  // the weight slider.
+  if (!scalarBar_ || maxError != heatMax_ || barTitle != heatTitle_) {
+    if (scalarBar_) renderer_->RemoveActor2D(scalarBar_);
+    scalarBar_ = ftrender::errorScalarBar(ftrender::errorLookupTable(maxError), barTitle.toStdString());
+    renderer_->AddActor2D(scalarBar_);
+    heatMax_ = maxError;
+    heatTitle_ = barTitle;
+  }
+  updateColors();
+}
+
+void MeshView::clearErrorHeatmap() {
+  heatErrors_.clear();
+  heatMask_.clear();
+  updateColors();
+}
+
+vtkPolyData* MeshView::polyData() const { return poly_; }
+
+void MeshView::updateColors() {
+  // One set of colours at a time: the heatmap, else the regions, else none.
   auto* mapper = surface_->GetMapper();
-  if (!mesh_ || labels.size() != mesh_->vertexCount()) {
-    poly_->GetPointData()->SetScalars(nullptr);
+  auto* pd = poly_->GetPointData();
+  pd->RemoveArray("error");
+  const size_t n = mesh_ ? mesh_->vertexCount() : 0;
+  const bool heat = n && heatErrors_.size() == n;
+  if (scalarBar_) scalarBar_->SetVisibility(heat);
+  if (heat) {
+    auto* lut = vtkLookupTable::SafeDownCast(scalarBar_->GetLookupTable());
+    pd->SetScalars(ftrender::errorColors(heatErrors_, heatMask_, lut));
+    auto err = vtkSmartPointer<vtkDoubleArray>::New();
+    err->SetName("error");
+    err->SetNumberOfValues(vtkIdType(n));
+    for (size_t i = 0; i < n; ++i) err->SetValue(vtkIdType(i), heatErrors_[i]);
+    pd->AddArray(err);
+    mapper->ScalarVisibilityOn();
+    return;
+  }
+  if (!n || regionLabels_.size() != n) {
+    pd->SetScalars(nullptr);
     mapper->ScalarVisibilityOff();
     return;
   }
   auto colors = vtkSmartPointer<vtkUnsignedCharArray>::New();
   colors->SetName("regions");
   colors->SetNumberOfComponents(3);
-  colors->SetNumberOfTuples(vtkIdType(labels.size()));
-  for (size_t i = 0; i < labels.size(); ++i) {
-    const QColor c = regionColor(labels[i]);
+  colors->SetNumberOfTuples(vtkIdType(n));
+  for (size_t i = 0; i < n; ++i) {
+    const QColor c = regionColor(regionLabels_[i]);
     const unsigned char rgb[3] = {uchar(c.red()), uchar(c.green()), uchar(c.blue())};
     colors->SetTypedTuple(vtkIdType(i), rgb);
   }
-  poly_->GetPointData()->SetScalars(colors);
+  pd->SetScalars(colors);
   mapper->ScalarVisibilityOn();
 }
 

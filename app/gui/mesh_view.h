@@ -12,6 +12,7 @@
 
 class vtkActor;
 class vtkBillboardTextActor3D;
+class vtkScalarBarActor;
 class vtkCellPicker;
 class vtkPolyData;
 class vtkRenderer;
@@ -41,6 +42,15 @@ public:
   void setPoints(const PointArray& points, int current);
   /// Per-vertex region labels as colours; empty turns them off.
   void setRegions(const std::vector<int>& labels);
+  /// Per-vertex errors as heatmap colours on `mask` (grey elsewhere), with
+  /// a colour bar from 0 to `maxError`; it covers the regions while on.
+  /// The errors are kept as the point-data array "error".
+  void setErrorHeatmap(const std::vector<double>& errors, const std::vector<char>& mask, double maxError,
+                       const QString& barTitle);
+  void clearErrorHeatmap();
+  bool showsErrorHeatmap() const { return !heatErrors_.empty(); }
+  /// The surface as drawn (points, triangles, normals, colour arrays).
+  vtkPolyData* polyData() const;
   void setDisplay(Display d);
   void setPreset(Preset p);
   void frameAll();
@@ -70,6 +80,7 @@ protected:
 private:
   void updateGlyphs();
   void updateNormals();
+  void updateColors();
 
   const ft::Mesh* mesh_ = nullptr;
   ft::Triangulation tris_;
@@ -79,6 +90,11 @@ private:
   int current_ = -1;
   ft::Vec3 center_ = ft::Vec3::Zero();
   double size_ = 1;
+  std::vector<int> regionLabels_;
+  std::vector<double> heatErrors_;
+  std::vector<char> heatMask_;
+  double heatMax_ = 1;
+  QString heatTitle_;
   QPoint pressPos_;
   bool pressed_ = false;
 
@@ -87,6 +103,7 @@ private:
   vtkSmartPointer<vtkActor> surface_;
   vtkSmartPointer<vtkCellPicker> picker_;
   vtkSmartPointer<vtkTextActor> title_;
+  vtkSmartPointer<vtkScalarBarActor> scalarBar_;
   std::vector<vtkSmartPointer<vtkSphereSource>> spheres_;
   std::vector<vtkSmartPointer<vtkActor>> glyphs_;
   std::vector<vtkSmartPointer<vtkBillboardTextActor3D>> labels_;

@@ -164,10 +164,41 @@ void Project::loadTarget(const QString& path) {
   points_[1].fill(-1);
   setup_.reset();
   transferred_.clear();
+  // The truth was the old target's. Announced after targetChanged, so that
+  // listeners already see the new mesh.
+  const bool hadTruth = truth_ || !truthDir_.isEmpty();
+  truth_.reset();
+  truthDir_.clear();
   emit targetChanged();
   emit landmarksChanged(Model::Target);
   emit setupChanged();
+  if (hadTruth) emit groundTruthChanged();
   markEdited();
+}
+
+void Project::loadGroundTruth(const QString& dir) {
+  if (!target_) throw ft::InputError(dir.toStdString(), "open the target before its ground truth");
+  auto gt = std::make_shared<GroundTruth>();
+  gt->evalCase = ft::loadTruthFolder(dir.toStdString(), target_->positions);
+  // All read now, so a bad file is reported on loading, not on some later preview.
+  for (const auto& name : gt->evalCase.expressions) gt->shapes[name] = gt->evalCase.truth(name);
+  truth_ = std::move(gt);
+  truthDir_ = QFileInfo(dir).absoluteFilePath();
+  emit groundTruthChanged();
+  markEdited();
+}
+
+void Project::clearGroundTruth() {
+  if (!truth_ && truthDir_.isEmpty()) return;
+  truth_.reset();
+  truthDir_.clear();
+  emit groundTruthChanged();
+}
+
+const ft::Points* Project::truthOf(const std::string& name) const {
+  if (!truth_) return nullptr;
+  const auto it = truth_->shapes.find(name);
+  return it == truth_->shapes.end() ? nullptr : &it->second;
 }
 
 void Project::setPoint(Model m, int p, int vertex) {
@@ -228,6 +259,7 @@ void Project::clear() {
   basePath_.clear();
   shapesDir_.clear();
   targetPath_.clear();
+  clearGroundTruth();
   base_.reset();
   target_.reset();
   points_[0].fill(-1);
@@ -258,6 +290,7 @@ std::string Project::toJson(const QString& relativeTo) const {
   // and used with the CLI as they are.
   if (base_) j["base"]["landmarks"] = json::parse(ft::landmarksToJson(landmarks(Model::Base)));
   if (target_) j["target"]["landmarks"] = json::parse(ft::landmarksToJson(landmarks(Model::Target)));
+  if (!truthDir_.isEmpty()) j["target"]["truth"] = relativeOrEmpty(dir, truthDir_).toStdString();
   const auto& s = settings_;
   j["settings"] = {{"method", ft::toString(s.method)},
                    {"radius", s.cluster.radius},
@@ -295,6 +328,8 @@ void Project::fromJson(const std::string& text, const QString& file, const QStri
       setPoints(Model::Base, toPoints(ft::parseLandmarks(jb["landmarks"].dump(), f, base_->neutral)));
     if (target_ && jt.contains("landmarks"))
       setPoints(Model::Target, toPoints(ft::parseLandmarks(jt["landmarks"].dump(), f, *target_)));
+    const QString truthDir = resolve(baseDir, jt.value("truth", ""));
+    if (target_ && !truthDir.isEmpty()) loadGroundTruth(truthDir);
     if (j.contains("settings")) {
       const auto& js = j["settings"];
       ft::Settings s;

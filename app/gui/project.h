@@ -4,6 +4,7 @@
 // every user edit goes through a command on its undo stack (commands.h).
 #pragma once
 #include "facetransfer/base_model.h"
+#include "facetransfer/eval.h"
 #include "facetransfer/landmarks.h"
 #include "facetransfer/mesh.h"
 #include "facetransfer/timeline.h"
@@ -13,6 +14,7 @@
 #include <QString>
 #include <QUndoStack>
 #include <array>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -74,6 +76,17 @@ public:
   ft::Landmarks landmarks(Model m) const;
   bool landmarksComplete(Model m) const;
 
+  // === Ground truth of the target (optional): truth/<pose>.obj per pose
+  /// Reads a folder laid out like an evaluation case (ft::loadTruthFolder)
+  /// for the current target. Throws ft::InputError naming the file.
+  void loadGroundTruth(const QString& dir);
+  void clearGroundTruth();
+  /// The folder's mask, expressions and the target's neutral; nullptr when none is loaded.
+  const ft::EvalCase* groundTruth() const { return truth_ ? &truth_->evalCase : nullptr; }
+  const QString& truthDir() const { return truthDir_; }
+  /// The true positions of pose `name` at weight 1; nullptr when the folder has none.
+  const ft::Points* truthOf(const std::string& name) const;
+
   // === Settings, setup and timeline
   const ft::Settings& settings() const { return settings_; }
   void setSettings(const ft::Settings& s);
@@ -96,6 +109,7 @@ signals:
   void timelineChanged();
   void settingsChanged();
   void setupChanged();
+  void groundTruthChanged();
   void modifiedChanged(bool modified);
   /// Any edit of the document's content (drives the debounced autosave).
   void edited();
@@ -103,7 +117,13 @@ signals:
 private:
   void markEdited();
 
-  QString projectFile_, basePath_, shapesDir_, targetPath_;
+  struct GroundTruth {
+    ft::EvalCase evalCase;
+    std::map<std::string, ft::Points> shapes;
+  };
+
+  QString projectFile_, basePath_, shapesDir_, targetPath_, truthDir_;
+  std::shared_ptr<const GroundTruth> truth_;
   std::shared_ptr<const ft::BaseModel> base_;
   std::shared_ptr<const ft::Mesh> target_;
   PointArray points_[2];

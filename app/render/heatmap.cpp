@@ -114,13 +114,17 @@ vtkSmartPointer<vtkScalarBarActor> errorScalarBar(vtkLookupTable* lut, const std
   bar->SetLabelFormat(("%." + std::to_string(decimals) + "f").c_str());
   bar->SetOrientationToVertical();
   bar->SetTextPositionToPrecedeScalarBar();  // labels left of the bar: it hugs the window edge
-  bar->SetBarRatio(0.35);
+  // A narrow bar in a wide actor: VTK draws the labels over the bar when
+  // they do not fit beside it, white on yellow.
+  bar->SetBarRatio(0.25);
   bar->UnconstrainedFontSizeOn();  // else VTK shrinks the labels to fit and they become unreadable
   styleText(bar->GetTitleTextProperty(), 16, true);
   styleText(bar->GetLabelTextProperty(), 14, false);
+  bar->GetLabelTextProperty()->SetJustificationToRight();
+  bar->GetLabelTextProperty()->SetVerticalJustificationToCentered();
   bar->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-  bar->GetPositionCoordinate()->SetValue(0.80, 0.10);
-  bar->SetWidth(0.17);
+  bar->GetPositionCoordinate()->SetValue(0.76, 0.10);
+  bar->SetWidth(0.22);
   bar->SetHeight(0.75);
   return bar;
 }

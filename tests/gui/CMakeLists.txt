@@ -9,7 +9,7 @@ find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel FiltersCore Filt
 set(CMAKE_AUTOMOC ON)
 
 add_executable(ft_gui_tests gui_test.cpp gui_test_support.h)
-target_link_libraries(ft_gui_tests PRIVATE facetransfer_gui Qt5::Test)
+target_link_libraries(ft_gui_tests PRIVATE facetransfer_gui Qt5::Test nlohmann_json::nlohmann_json)
 target_compile_options(ft_gui_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(ft_gui_tests PRIVATE
   FT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FT_GUI_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")

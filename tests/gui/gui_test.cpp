@@ -10,6 +10,7 @@
 #include "mesh_view.h"
 #include "timeline_widget.h"
 
+#include "facetransfer/eval.h"
 #include "facetransfer/gltf_io.h"
 #include "facetransfer/landmarks.h"
 
@@ -17,8 +18,18 @@
 #include <QTemporaryDir>
 #include <QVTKOpenGLNativeWidget.h>
 #include <QtTest>
+#include <nlohmann/json.hpp>
+#include <QAction>
+#include <QLabel>
+#include <QStatusBar>
+#include <vtkActor2DCollection.h>
 #include <vtkCamera.h>
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
 #include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkUnsignedCharArray.h>
 
 using namespace ftgui;
 
@@ -39,6 +50,8 @@ private slots:
   void sideBySideImage();
   void aboutShowsVersion();
   void demoProjectFromBuildTree();
+  void errorHeatmapMatchesEval();
+  void errorHeatmapWithoutMask();
   void cleanupTestCase();
 
 private:
@@ -327,6 +340,185 @@ void GuiTest::demoProjectFromBuildTree() {
   QVERIFY2(autosave.startsWith(QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation)),
            qPrintable(autosave));
   QVERIFY(!isShippedFile(autosave));
+}
+
+namespace {
+
+ft::Points blend(const ft::Points& neutral, const ft::Points& pose, double w) {
+  ft::Points out(neutral.size());
+  for (size_t i = 0; i < out.size(); ++i) out[i] = neutral[i] + w * (pose[i] - neutral[i]);
+  return out;
+}
+
+bool scalarBarVisible(MeshView* v) {
+  vtkActor2DCollection* actors = v->renderer()->GetActors2D();
+  actors->InitTraversal();
+  while (vtkActor2D* a = actors->GetNextActor2D())
+    if (vtkScalarBarActor::SafeDownCast(a) && a->GetVisibility()) return true;
+  return false;
+}
+
+QString heatmapStatus(MainWindow& m) {
+  auto* label = m.statusBar()->findChild<QLabel*>(QStringLiteral("heatmapStatus"));
+  return label ? label->text() : QStringLiteral("<no heatmapStatus label>");
+}
+
+}  // namespace
+
+void GuiTest::errorHeatmapMatchesEval() {
+  const QString demo = QStringLiteral(FT_SOURCE_DIR "/data/demo");
+  MainWindow m;
+  m.setPromptsEnabled(false);
+  m.resize(1200, 760);
+  m.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&m));
+  QVERIFY(m.openProject(QStringLiteral(FT_SOURCE_DIR "/data/demo.ftproj")));
+  QVERIFY(m.computeSetupBlocking());
+  const Project& pr = *m.project();
+  const int pose = pr.base()->poseIndex("jawOpen");
+  QVERIFY(pose >= 0);
+  m.selectPose(pose);
+  QVERIFY2(!m.errorHeatmapAction()->isEnabled(), "the heatmap is offered without a ground truth");
+
+  QVERIFY(m.loadGroundTruth(demo + "/target"));
+  QVERIFY(m.errorHeatmapAction()->isEnabled());
+  const double w = 0.6;
+  m.setPoseWeight(w);
+  m.setShowErrorHeatmap(true);
+  MeshView* view = m.view(Model::Target);
+  QVERIFY(view->showsErrorHeatmap());
+  QVERIFY(scalarBarVisible(view));
+
+  // The errors in the view against the truth scaled like the preview.
+  const ft::EvalCase c = ft::loadEvalCase((demo + "/target").toStdString());
+  const ft::Points& neutral = pr.target()->positions;
+  const auto& tp = pr.transferredPoses();
+  const ft::Points truthW = blend(c.neutral, c.truth("jawOpen"), w);
+  ft::Points predW(neutral.size());
+  for (size_t i = 0; i < neutral.size(); ++i) predW[i] = neutral[i] + w * tp[size_t(pose)][i];
+  const std::vector<double> expect = ft::vertexErrors(c, truthW, predW);
+  vtkPointData* pd = view->polyData()->GetPointData();
+  vtkDataArray* err = pd->GetArray("error");
+  QVERIFY2(err, "no \"error\" array on the target view");
+  QCOMPARE(size_t(err->GetNumberOfTuples()), expect.size());
+  double worst = 0, top = 0;
+  size_t topVertex = 0;
+  for (size_t i = 0; i < expect.size(); ++i) {
+    worst = std::max(worst, std::abs(err->GetTuple1(vtkIdType(i)) - expect[i]));
+    if (expect[i] > top) top = expect[i], topVertex = i;
+  }
+  QVERIFY2(worst < 1e-9, qPrintable(QString("largest difference %1").arg(worst)));
+  QVERIFY(top > 0);
+
+  // Colours: grey off the mask, the colour bar's top where the error is largest.
+  auto* colors = vtkUnsignedCharArray::SafeDownCast(pd->GetScalars());
+  QVERIFY(colors && QString(colors->GetName()) == "error_colors");
+  int greyOff = 0, greyOn = 0, masked = 0;
+  for (size_t i = 0; i < expect.size(); ++i) {
+    const unsigned char* rgb = colors->GetPointer(vtkIdType(3 * i));
+    const bool grey = rgb[0] == 200 && rgb[1] == 200 && rgb[2] == 200;
+    if (c.mask[i]) ++masked, greyOn += grey;
+    else greyOff += grey;
+  }
+  QCOMPARE(greyOff, int(expect.size()) - masked);
+  QCOMPARE(greyOn, 0);
+  QVERIFY(top >= m.errorHeatmapScale());  // jawOpen's worst vertex is beyond the 95th percentile
+  const unsigned char* hot = colors->GetPointer(vtkIdType(3 * topVertex));
+  QVERIFY2(hot[0] > 180 && hot[1] < 60 && hot[2] < 60, qPrintable(QString("%1 %2 %3").arg(hot[0]).arg(hot[1]).arg(hot[2])));
+
+  // E_rel in the status bar is lib's evaluate() of the transfer at weight 1.
+  std::map<std::string, ft::Points> preds;
+  for (const auto& e : c.expressions) {
+    const int k = pr.base()->poseIndex(e);
+    QVERIFY(k >= 0);
+    ft::Points p(neutral.size());
+    for (size_t i = 0; i < p.size(); ++i) p[i] = neutral[i] + tp[size_t(k)][i];
+    preds[e] = p;
+  }
+  const ft::EvalResult r = ft::evaluate(c, preds);
+  double eRel = -1;
+  for (const auto& row : r.rows)
+    if (row.expression == "jawOpen") eRel = row.eRel;
+  const QString want = QStringLiteral("E_rel %1").arg(eRel, 0, 'f', 3);
+  QVERIFY2(heatmapStatus(m).contains(want), qPrintable(heatmapStatus(m) + " lacks " + want));
+  // The colour scale is the CLI's default: the pooled 95th percentile.
+  QVERIFY(std::abs(m.errorHeatmapScale() - r.pooled.p95Abs) < 1e-9 * r.pooled.p95Abs);
+
+  // The weight scales the errors, not E_rel.
+  m.setPoseWeight(1.0);
+  err = view->polyData()->GetPointData()->GetArray("error");
+  QVERIFY(err);
+  QVERIFY(std::abs(err->GetTuple1(vtkIdType(topVertex)) - top / w) < 1e-6 * top);
+  QVERIFY2(heatmapStatus(m).contains(want), qPrintable(heatmapStatus(m)));
+
+  // Scrubbing the timeline is not a pose preview: no truth, no heatmap.
+  m.setTime(0.5);
+  QVERIFY(!m.errorHeatmapAction()->isEnabled());
+  QVERIFY(!view->showsErrorHeatmap());
+  QVERIFY(!view->polyData()->GetPointData()->GetArray("error"));
+  QVERIFY(!scalarBarVisible(view));
+  QVERIFY(heatmapStatus(m).isEmpty());
+  m.selectPose(-1);
+  m.selectPose(pose);
+  QVERIFY(view->showsErrorHeatmap());
+
+  // The truth folder is saved with the project, relative, and comes back.
+  const QString file = tmp_.filePath("heat/with_truth.ftproj");
+  QDir().mkpath(tmp_.filePath("heat"));
+  QVERIFY(m.saveProject(file));
+  QFile f(file);
+  QVERIFY(f.open(QIODevice::ReadOnly));
+  const auto j = nlohmann::json::parse(f.readAll().toStdString());
+  const std::string truth = j["target"].value("truth", "");
+  QVERIFY2(!truth.empty() && truth[0] != '/', truth.c_str());
+  MainWindow other;
+  other.setPromptsEnabled(false);
+  QVERIFY(other.openProject(file));
+  QVERIFY(other.project()->groundTruth());
+  QCOMPARE(QFileInfo(other.project()->truthDir()).canonicalFilePath(), QFileInfo(demo + "/target").canonicalFilePath());
+  m.project()->setModified(false);
+}
+
+void GuiTest::errorHeatmapWithoutMask() {
+  // Only jawOpen has a truth and there is no face_mask.txt: every vertex is
+  // scored, and other poses offer no heatmap.
+  const QString demo = QStringLiteral(FT_SOURCE_DIR "/data/demo");
+  const QString dir = tmp_.filePath("truth_jaw");
+  QVERIFY(QDir().mkpath(dir + "/truth"));
+  QVERIFY(QFile::copy(demo + "/target/truth/jawOpen.obj", dir + "/truth/jawOpen.obj"));
+  MainWindow m;
+  m.setPromptsEnabled(false);
+  m.resize(1200, 760);
+  m.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&m));
+  QVERIFY(m.openProject(QStringLiteral(FT_SOURCE_DIR "/data/demo.ftproj")));
+  QVERIFY(m.computeSetupBlocking());
+  QVERIFY(m.loadGroundTruth(dir));
+  const Project& pr = *m.project();
+  m.errorHeatmapAction()->setChecked(true);
+  m.selectPose(pr.base()->poseIndex("eyeBlink_L"));
+  QVERIFY(!m.errorHeatmapAction()->isEnabled());
+  QVERIFY(!m.view(Model::Target)->showsErrorHeatmap());
+  m.selectPose(pr.base()->poseIndex("jawOpen"));
+  QVERIFY(m.errorHeatmapAction()->isEnabled());
+  QVERIFY(m.view(Model::Target)->showsErrorHeatmap());
+  auto* colors = vtkUnsignedCharArray::SafeDownCast(m.view(Model::Target)->polyData()->GetPointData()->GetScalars());
+  QVERIFY(colors);
+  for (vtkIdType i = 0; i < colors->GetNumberOfTuples(); ++i) {
+    const unsigned char* rgb = colors->GetPointer(3 * i);
+    QVERIFY2(!(rgb[0] == 200 && rgb[1] == 200 && rgb[2] == 200), "a vertex left unscored without a mask");
+  }
+  // A folder whose neutral.obj is another mesh is refused.
+  QVERIFY(QFile::copy(demo + "/target_coarse/neutral.obj", dir + "/neutral.obj"));
+  QVERIFY(!m.loadGroundTruth(dir));
+  QVERIFY(m.project()->groundTruth());  // the refusal kept the truth that was loaded
+  // Another target drops the truth: it described the old one.
+  QVERIFY(m.openTarget(demo + "/target_coarse/neutral.obj"));
+  QVERIFY(!m.project()->groundTruth());
+  QVERIFY(m.project()->truthDir().isEmpty());
+  QVERIFY(!m.errorHeatmapAction()->isEnabled());
+  QVERIFY(!m.view(Model::Target)->showsErrorHeatmap());
+  m.project()->setModified(false);
 }
 
 void GuiTest::cleanupTestCase() {

@@ -2,7 +2,7 @@
 // shows regions / a pose / a timeline time, then captures the X screen with
 // ImageMagick's `import`. Run under xvfb-run; used for resources/screenshots.
 // Usage: ft_gui_screenshot project out.png [--regions] [--pose N --weight W]
-//        [--time T] [--pick-target P]
+//        [--time T] [--pick-target P] [--truth DIR --heatmap]
 #include "landmark_panel.h"
 #include "main_window.h"
 #include "timeline_widget.h"
@@ -30,10 +30,11 @@ int main(int argc, char** argv) {
   w.show();
   if (!w.openProject(a[1])) return 1;
   auto opt = [&](const QString& name) { const int i = a.indexOf(name); return i > 0 && i + 1 < a.size() ? a[i + 1] : QString(); };
-  if (a.contains("--regions") || !opt("--pose").isEmpty() || !opt("--time").isEmpty()) {
+  if (a.contains("--regions") || a.contains("--heatmap") || !opt("--pose").isEmpty() || !opt("--time").isEmpty()) {
     if (!w.computeSetupBlocking()) return 1;
   }
   if (a.contains("--regions")) w.setShowRegions(true);
+  if (!opt("--truth").isEmpty() && !w.loadGroundTruth(opt("--truth"))) return 1;
   if (!opt("--clips").isEmpty()) {
     // "--clips i:s:e,i:s:e" adds pose i from s to e seconds.
     for (const QString& c : opt("--clips").split(',')) {
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
     w.setPoseWeight(opt("--weight").isEmpty() ? 1.0 : opt("--weight").toDouble());
   }
   if (!opt("--time").isEmpty()) w.setTime(opt("--time").toDouble());
+  if (a.contains("--heatmap")) w.setShowErrorHeatmap(true);
   if (!opt("--pick-target").isEmpty()) {
     w.landmarkPanel()->setModel(ftgui::Model::Target);
     const int p = opt("--pick-target").toInt();
