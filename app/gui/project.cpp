@@ -123,6 +123,18 @@ QStringList landmarkWarnings(const PointArray& pts, const ft::Points& pos) {
                    .arg(pointName(p), side == 0 ? QObject::tr("left") : QObject::tr("right"));
     }
   }
+
+  // Upper above lower, along the forehead - chin direction: swapped lids or
+  // lips would make the transfer close an eye by opening it.
+  if (valid(0) && valid(1)) {
+    const ft::Vec3 up = pos[pts[0]] - pos[pts[1]];
+    const int upperLower[][2] = {{2 + ft::lm::UpperRightEyelid, 2 + ft::lm::LowerRightEyelid},
+                                 {2 + ft::lm::UpperLeftEyelid, 2 + ft::lm::LowerLeftEyelid},
+                                 {2 + ft::lm::UpperLip, 2 + ft::lm::LowerLip}};
+    for (const auto& ul : upperLower)
+      if (valid(ul[0]) && valid(ul[1]) && (pos[pts[ul[0]]] - pos[pts[ul[1]]]).dot(up) < 0)
+        out << QObject::tr("%1 is below %2: are they swapped?").arg(pointName(ul[0]), pointName(ul[1]));
+  }
   return out;
 }
 

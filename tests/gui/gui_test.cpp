@@ -45,6 +45,7 @@ private slots:
   void placeLandmarksThroughPanel();
   void placeLandmarkByClick();
   void undoRedoLandmark();
+  void landmarkWarningsCatchSwaps();
   void computeSetup();
   void overlappingClipsAdd();
   void timelineDragIsUndoable();
@@ -138,13 +139,28 @@ void GuiTest::placeLandmarkByClick() {
   lp->place(targetPts_[point]);
 }
 
+void GuiTest::landmarkWarningsCatchSwaps() {
+  const ft::Points& pos = w_->project()->base()->neutral.positions;
+  QVERIFY(landmarkWarnings(basePts_, pos).isEmpty());
+  PointArray lids = basePts_;
+  std::swap(lids[2 + ft::lm::UpperRightEyelid], lids[2 + ft::lm::LowerRightEyelid]);
+  const QStringList w = landmarkWarnings(lids, pos);
+  QCOMPARE(w.size(), 1);
+  QVERIFY2(w[0].contains(QStringLiteral("swapped")), qPrintable(w[0]));
+  PointArray sides = basePts_;
+  std::swap(sides[2 + ft::lm::RightCheek], sides[2 + ft::lm::LeftCheek]);
+  QCOMPARE(landmarkWarnings(sides, pos).size(), 2);  // each cheek on the wrong side
+}
+
 void GuiTest::undoRedoLandmark() {
   Project* pr = w_->project();
   const int before = pr->points(Model::Base)[5];
   const int other = basePts_[9];
   pr->undoStack()->push(new SetPointCommand(pr, Model::Base, 5, other));
   QCOMPARE(pr->points(Model::Base)[5], other);
-  QVERIFY(!w_->landmarkPanel()->warnings().isEmpty() || true);
+  // Point 5 now shares its vertex with point 9: the base's warnings say so.
+  QVERIFY(landmarkWarnings(pr->points(Model::Base), pr->base()->neutral.positions)
+              .join(' ').contains(QStringLiteral("same vertex")));
   pr->undoStack()->undo();
   QCOMPARE(pr->points(Model::Base)[5], before);
   pr->undoStack()->redo();
