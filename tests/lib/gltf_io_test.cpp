@@ -37,23 +37,13 @@ struct Bin {
   }
 };
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-void spit(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
-
 /// Writes `dir/name.gltf` with its buffer in `dir/name.bin`; returns the .gltf path.
 std::string writeFiles(const std::string& dir, const std::string& name, json doc, const Bin& bin) {
   doc["asset"] = {{"version", "2.0"}};
   doc["buffers"] = json::array({{{"uri", name + ".bin"}, {"byteLength", bin.bytes.size()}}});
-  spit(dir + "/" + name + ".bin", std::string(bin.bytes.begin(), bin.bytes.end()));
+  test::spit(dir + "/" + name + ".bin", std::string(bin.bytes.begin(), bin.bytes.end()));
   const std::string path = dir + "/" + name + ".gltf";
-  spit(path, doc.dump(1));
+  test::spit(path, doc.dump(1));
   return path;
 }
 
@@ -70,7 +60,7 @@ std::string writeGlb(const std::string& dir, const std::string& name, json doc, 
   const std::string glb = "glTF" + u32(2) + u32(total) + u32(static_cast<uint32_t>(js.size())) + "JSON" + js +
                           u32(static_cast<uint32_t>(payload.size())) + std::string("BIN\0", 4) + payload;
   const std::string path = dir + "/" + name + ".glb";
-  spit(path, glb);
+  test::spit(path, glb);
   return path;
 }
 
@@ -107,20 +97,6 @@ json triangleDoc(Bin& bin) {
   doc["scenes"] = {{{"nodes", {0}}}};
   doc["scene"] = 0;
   return doc;
-}
-
-/// Runs `f`, expecting an InputError whose message names `path` and contains `part`.
-template <typename F>
-void expectInputError(F f, const std::string& path, const std::string& part) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError for " << path;
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(e.file(), path);
-    EXPECT_NE(what.find(path), std::string::npos) << what;
-    EXPECT_NE(what.find(part), std::string::npos) << "expected '" << part << "' in: " << what;
-  }
 }
 
 // --- round trips -------------------------------------------------------------
@@ -182,7 +158,7 @@ TEST(GltfIo, GlbRoundTripKeepsPositionsTargetsAnimationAndUVs) {
   const Shapes s = gridShapes();
   const std::string path = test::tempDir("gltf_roundtrip") + "/grid.glb";
   writeGltf(path, s.mesh, s.mesh.positions, s.names, s.targets, &s.anim);
-  EXPECT_EQ(slurp(path).substr(0, 4), "glTF");
+  EXPECT_EQ(test::slurp(path).substr(0, 4), "glTF");
 
   const BaseModel b = readGltfBase(path);
   expectSameBase(s, b);
@@ -207,7 +183,7 @@ TEST(GltfIo, GltfRoundTripEmbedsBufferAndKeepsStep) {
   s.anim.step = true;
   const std::string path = test::tempDir("gltf_roundtrip_text") + "/grid.gltf";
   writeGltf(path, s.mesh, s.mesh.positions, s.names, s.targets, &s.anim);
-  const json doc = json::parse(slurp(path));
+  const json doc = json::parse(test::slurp(path));
   EXPECT_EQ(doc["asset"]["generator"], "FaceTransfer");
   EXPECT_EQ(doc["buffers"][0]["uri"].get<std::string>().rfind("data:application/octet-stream;base64,", 0), 0u);
   EXPECT_EQ(doc["meshes"][0]["extras"]["targetNames"], json({"smile", "blink"}));
@@ -265,7 +241,7 @@ TEST(GltfIo, LargeMeshGetsUint32IndicesAndKeepsIsolatedVertices) {
   m.addPolygon({0, 1, 1});             // degenerate: dropped from the triangles
   const std::string path = test::tempDir("gltf_large") + "/large.gltf";
   writeGltf(path, m, m.positions, {}, {});
-  const json doc = json::parse(slurp(path));
+  const json doc = json::parse(test::slurp(path));
   const int ia = doc["meshes"][0]["primitives"][0]["indices"].get<int>();
   EXPECT_EQ(doc["accessors"][ia]["componentType"], 5125);
   EXPECT_EQ(doc["accessors"][ia]["count"], 300 * 220 * 6);
@@ -321,7 +297,7 @@ TEST(GltfIo, NormalDeltasAreTheDeformedNormalMinusTheRestNormal) {
   GltfWriteOptions o;
   o.normalDeltas = true;
   writeGltf(dir + "/n.glb", m, m.positions, {"tilt", "still"}, {tilt, still}, nullptr, o);
-  const GlbParts g = splitGlb(slurp(dir + "/n.glb"));
+  const GlbParts g = splitGlb(test::slurp(dir + "/n.glb"));
   const json& targets = g.doc["meshes"][0]["primitives"][0]["targets"];
   ASSERT_EQ(targets.size(), 2u);
   const Points dt = vec3s(g, targets[0]["NORMAL"].get<int>());
@@ -338,7 +314,7 @@ TEST(GltfIo, NormalDeltasAreTheDeformedNormalMinusTheRestNormal) {
   EXPECT_LT((b.poses[0].displacement[n - 1] - tilt[n - 1]).norm(), 1e-6);
 
   writeGltf(dir + "/plain.glb", m, m.positions, {"tilt"}, {tilt});
-  const GlbParts plain = splitGlb(slurp(dir + "/plain.glb"));
+  const GlbParts plain = splitGlb(test::slurp(dir + "/plain.glb"));
   EXPECT_FALSE(plain.doc["meshes"][0]["primitives"][0]["targets"][0].contains("NORMAL"));
 }
 
@@ -522,11 +498,11 @@ TEST(GltfRead, BrokenAnimationsAreInputErrors) {
   const std::string dir = test::tempDir("gltf_badanim");
   // LINEAR needs one value per key and target, not three.
   std::string path = animatedTriangle(dir, "LINEAR", {0.f, 1.f, 2.f}, {0, 1, 0.5f, 0, 0, 0, 0, 0, 0});
-  expectInputError([&] { readGltfBase(path); }, path, "accessor 5: count is 9");
+  test::expectInputError([&] { readGltfBase(path); }, path, "accessor 5: count is 9");
   path = animatedTriangle(dir, "LINEAR", {0.f, 2.f, 1.f}, {0, 1, 0.5f});
-  expectInputError([&] { readGltfBase(path); }, path, "not strictly increasing");
+  test::expectInputError([&] { readGltfBase(path); }, path, "not strictly increasing");
   path = animatedTriangle(dir, "BOUNCY", {0.f, 1.f}, {0, 1});
-  expectInputError([&] { readGltfBase(path); }, path, "interpolation 'BOUNCY'");
+  test::expectInputError([&] { readGltfBase(path); }, path, "interpolation 'BOUNCY'");
 }
 
 TEST(GltfRead, TruncatedGlbIsInputErrorNamingTheFile) {
@@ -534,17 +510,17 @@ TEST(GltfRead, TruncatedGlbIsInputErrorNamingTheFile) {
   const std::string dir = test::tempDir("gltf_truncated");
   const std::string good = dir + "/good.glb";
   writeGltf(good, s.mesh, s.mesh.positions, s.names, s.targets, &s.anim);
-  const std::string bytes = slurp(good);
+  const std::string bytes = test::slurp(good);
   for (size_t keep : {size_t(3), size_t(19), bytes.size() / 2, bytes.size() - 4}) {
     const std::string path = dir + "/cut" + std::to_string(keep) + ".glb";
-    spit(path, bytes.substr(0, keep));
-    expectInputError([&] { readGltfMesh(path); }, path, "");
-    expectInputError([&] { readGltfBase(path); }, path, "");
+    test::spit(path, bytes.substr(0, keep));
+    test::expectInputError([&] { readGltfMesh(path); }, path, "");
+    test::expectInputError([&] { readGltfBase(path); }, path, "");
   }
   const std::string empty = dir + "/empty.glb";
-  spit(empty, "");
-  expectInputError([&] { readGltfMesh(empty); }, empty, "empty");
-  expectInputError([&] { readGltfMesh(dir + "/missing.glb"); }, dir + "/missing.glb", "cannot open");
+  test::spit(empty, "");
+  test::expectInputError([&] { readGltfMesh(empty); }, empty, "empty");
+  test::expectInputError([&] { readGltfMesh(dir + "/missing.glb"); }, dir + "/missing.glb", "cannot open");
 }
 
 TEST(GltfRead, AccessorOutOfRangeIsInputErrorNamingTheFile) {
@@ -554,7 +530,7 @@ TEST(GltfRead, AccessorOutOfRangeIsInputErrorNamingTheFile) {
     json doc = triangleDoc(bin);
     doc["accessors"][0]["count"] = 4;  // 48 bytes from a 36-byte view
     const std::string path = writeFiles(dir, "count", doc, bin);
-    expectInputError([&] { readGltfMesh(path); }, path,
+    test::expectInputError([&] { readGltfMesh(path); }, path,
                      "accessor 0: byteOffset + count*stride exceeds bufferView 0 (length 36)");
   }
   {
@@ -562,31 +538,31 @@ TEST(GltfRead, AccessorOutOfRangeIsInputErrorNamingTheFile) {
     json doc = triangleDoc(bin);
     doc["accessors"][1]["byteOffset"] = 4;
     const std::string path = writeFiles(dir, "offset", doc, bin);
-    expectInputError([&] { readGltfMesh(path); }, path, "accessor 1: byteOffset + count*stride exceeds bufferView 1");
+    test::expectInputError([&] { readGltfMesh(path); }, path, "accessor 1: byteOffset + count*stride exceeds bufferView 1");
   }
   {
     Bin bin;
     json doc = triangleDoc(bin);
     doc["bufferViews"][2]["byteLength"] = 1000;  // past the end of the buffer
     const std::string path = writeFiles(dir, "view", doc, bin);
-    expectInputError([&] { readGltfBase(path); }, path, "bufferView 2: byteOffset + byteLength exceeds buffer 0");
+    test::expectInputError([&] { readGltfBase(path); }, path, "bufferView 2: byteOffset + byteLength exceeds buffer 0");
   }
   {
     Bin bin;
     json doc = triangleDoc(bin);
     doc["accessors"][0]["count"] = 4000000000ull;  // huge, checked before any allocation
     const std::string path = writeFiles(dir, "huge", doc, bin);
-    expectInputError([&] { readGltfMesh(path); }, path, "accessor 0:");
+    test::expectInputError([&] { readGltfMesh(path); }, path, "accessor 0:");
     doc["accessors"][0].erase("bufferView");
     const std::string path2 = writeFiles(dir, "huge_noview", doc, bin);
-    expectInputError([&] { readGltfMesh(path2); }, path2, "accessor 0:");
+    test::expectInputError([&] { readGltfMesh(path2); }, path2, "accessor 0:");
   }
   {
     Bin bin;
     json doc = triangleDoc(bin);
     doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 42;
     const std::string path = writeFiles(dir, "noaccessor", doc, bin);
-    expectInputError([&] { readGltfMesh(path); }, path, "accessor 42 does not exist");
+    test::expectInputError([&] { readGltfMesh(path); }, path, "accessor 42 does not exist");
   }
 }
 
@@ -598,7 +574,7 @@ TEST(GltfRead, BadIndicesNumbersAndHierarchiesAreInputErrors) {
     const size_t i = bin.add(std::vector<uint16_t>{0, 1, 3});
     doc["bufferViews"][3]["byteOffset"] = i;
     const std::string path = writeFiles(dir, "index", doc, bin);
-    expectInputError([&] { readGltfMesh(path); }, path, "primitive 0: index 3 (at 2) is out of range (3 vertices)");
+    test::expectInputError([&] { readGltfMesh(path); }, path, "primitive 0: index 3 (at 2) is out of range (3 vertices)");
   }
   {
     Bin bin;
@@ -606,21 +582,21 @@ TEST(GltfRead, BadIndicesNumbersAndHierarchiesAreInputErrors) {
     const size_t p = bin.add(std::vector<float>{0, 0, 0, std::numeric_limits<float>::quiet_NaN(), 0, 0, 0, 1, 0});
     doc["bufferViews"][0]["byteOffset"] = p;
     const std::string path = writeFiles(dir, "nan", doc, bin);
-    expectInputError([&] { readGltfMesh(path); }, path, "accessor 0: element 1 is not a finite number");
+    test::expectInputError([&] { readGltfMesh(path); }, path, "accessor 0: element 1 is not a finite number");
   }
   {
     Bin bin;
     json doc = triangleDoc(bin);
     doc["nodes"] = {{{"children", {1}}}, {{"children", {0}}}};  // a cycle, and no mesh reachable
     const std::string path = writeFiles(dir, "cycle", doc, bin);
-    expectInputError([&] { readGltfMesh(path); }, path, "node 0: appears twice");
+    test::expectInputError([&] { readGltfMesh(path); }, path, "node 0: appears twice");
   }
   {
     Bin bin;
     json doc = triangleDoc(bin);
     doc["nodes"][0]["translation"] = {1, 2};
     const std::string path = writeFiles(dir, "trs", doc, bin);
-    expectInputError([&] { readGltfMesh(path); }, path, "node 0: translation needs 3 numbers");
+    test::expectInputError([&] { readGltfMesh(path); }, path, "node 0: translation needs 3 numbers");
   }
   {
     Bin bin;
@@ -628,12 +604,12 @@ TEST(GltfRead, BadIndicesNumbersAndHierarchiesAreInputErrors) {
     doc["meshes"][0]["primitives"][0].erase("targets");
     const std::string path = writeFiles(dir, "notargets", doc, bin);
     EXPECT_EQ(readGltfMesh(path).vertexCount(), 3u);
-    expectInputError([&] { readGltfBase(path); }, path, "has no morph targets: a base needs blendshapes");
+    test::expectInputError([&] { readGltfBase(path); }, path, "has no morph targets: a base needs blendshapes");
   }
   {
     const std::string path = dir + "/garbage.gltf";
-    spit(path, "{ \"asset\": ");
-    expectInputError([&] { readGltfMesh(path); }, path, "not a valid glTF");
+    test::spit(path, "{ \"asset\": ");
+    test::expectInputError([&] { readGltfMesh(path); }, path, "not a valid glTF");
   }
 }
 
@@ -643,7 +619,7 @@ TEST(GltfRead, NonTriangleModeIsRejectedNamingThePrimitive) {
   doc["meshes"][0]["primitives"].push_back(doc["meshes"][0]["primitives"][0]);
   doc["meshes"][0]["primitives"][1]["mode"] = 1;  // LINES
   const std::string path = writeFiles(test::tempDir("gltf_mode"), "lines", doc, bin);
-  expectInputError([&] { readGltfMesh(path); }, path, "primitive 1: mode 1 (LINES) is not supported");
+  test::expectInputError([&] { readGltfMesh(path); }, path, "primitive 1: mode 1 (LINES) is not supported");
 }
 
 }  // namespace

@@ -37,17 +37,6 @@ std::map<std::string, std::vector<std::string>> driven(const ChannelMapping& m, 
   return out;
 }
 
-template <typename F>
-void expectInputError(F f, const std::string& file, const std::string& part) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError (wanted '" << part << "')";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), file);
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << "expected '" << part << "' in: " << e.what();
-  }
-}
-
 const char* kSmallHeader = "Timecode,BlendShapeCount,JawOpen,EyeBlinkLeft\n";
 
 }  // namespace
@@ -147,14 +136,14 @@ TEST(LiveLink, UserMapOverridesIgnoresAndIsChecked) {
   EXPECT_NE(std::find(m.notes.begin(), m.notes.end(), "map entry 'NotAColumn' matches no column"), m.notes.end());
 
   std::ofstream(map) << R"({"JawOpen": "smirk"})";
-  expectInputError([&] { mapChannels({"JawOpen"}, poses, readShapeMap(map), map); }, map,
+  test::expectInputError([&] { mapChannels({"JawOpen"}, poses, readShapeMap(map), map); }, map,
                    "entry 'JawOpen': the base has no pose 'smirk'");
   std::ofstream(map) << R"({"JawOpen": 3})";
-  expectInputError([&] { readShapeMap(map); }, map, "entry 'JawOpen': want a pose name");
+  test::expectInputError([&] { readShapeMap(map); }, map, "entry 'JawOpen': want a pose name");
   std::ofstream(map) << R"(["JawOpen"])";
-  expectInputError([&] { readShapeMap(map); }, map, "a channel map is a JSON object");
+  test::expectInputError([&] { readShapeMap(map); }, map, "a channel map is a JSON object");
   std::ofstream(map) << "{";
-  expectInputError([&] { readShapeMap(map); }, map, "not valid JSON");
+  test::expectInputError([&] { readShapeMap(map); }, map, "not valid JSON");
 }
 
 TEST(LiveLink, FixtureTakeBecomesAWeightDrivenSequence) {
@@ -197,7 +186,7 @@ TEST(LiveLink, TimecodesWithoutSubframesCrlfBomAndMidnight) {
 
 TEST(LiveLink, BrokenCsvIsAnInputErrorNamingFileAndLine) {
   auto bad = [](const std::string& text, const std::string& part, double fps = 60) {
-    expectInputError([&] { parseLiveLinkCsv(text, "take.csv", fps); }, "take.csv", part);
+    test::expectInputError([&] { parseLiveLinkCsv(text, "take.csv", fps); }, "take.csv", part);
   };
   bad("Time,JawOpen\n0,1\n", "line 1: no Timecode column");
   bad(std::string(kSmallHeader) + "00:00:00:01,2,0.5,0.1\n00:00:00:02,2,0.5\n", "line 3: 3 values, but the header has 4 columns");
@@ -216,5 +205,5 @@ TEST(LiveLink, BrokenCsvIsAnInputErrorNamingFileAndLine) {
   bad("", "the file is empty");
   bad("Timecode,JawOpen,JawOpen\n", "line 1: column 'JawOpen' appears twice");
   bad("Timecode,BlendShapeCount\n00:00:00:00,0\n", "no channel columns");
-  expectInputError([] { readLiveLinkCsv("/nonexistent/take.csv"); }, "/nonexistent/take.csv", "file not found");
+  test::expectInputError([] { readLiveLinkCsv("/nonexistent/take.csv"); }, "/nonexistent/take.csv", "file not found");
 }

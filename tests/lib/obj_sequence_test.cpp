@@ -16,17 +16,6 @@ using namespace ft;
 
 namespace {
 
-template <typename F>
-void expectInputError(F f, const std::string& file, const std::string& part) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError (wanted '" << part << "')";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), file);
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << "expected '" << part << "' in: " << e.what();
-  }
-}
-
 // frame k of the grid: vertex 0 raised by k/10.
 Points gridFrame(const Mesh& m, int k) {
   Points p = m.positions;
@@ -118,21 +107,21 @@ TEST(ObjSequence, OurOwnOutputIsFoundWithItsManifestRate) {
 TEST(ObjSequence, BadFoldersAreInputErrorsNamingTheFileOrFolder) {
   const std::string dir = test::tempDir("objseq_bad");
   const Mesh m = test::gridMesh(2, 2, 1, 1);
-  expectInputError([&] { scanObjSequence(dir + "/none"); }, dir + "/none", "folder not found");
-  expectInputError([&] { scanObjSequence(dir); }, dir, "no <name>_<frame>.obj files");
+  test::expectInputError([&] { scanObjSequence(dir + "/none"); }, dir + "/none", "folder not found");
+  test::expectInputError([&] { scanObjSequence(dir); }, dir, "no <name>_<frame>.obj files");
   writeObj(dir + "/a_1.obj", m, m.positions);
   writeObj(dir + "/b_1.obj", m, m.positions);
-  expectInputError([&] { scanObjSequence(dir); }, dir, "several OBJ sequences (a, b)");
-  expectInputError([&] { scanObjSequence(dir, "c"); }, dir, "has no frames named c_<frame>.obj");
+  test::expectInputError([&] { scanObjSequence(dir); }, dir, "several OBJ sequences (a, b)");
+  test::expectInputError([&] { scanObjSequence(dir, "c"); }, dir, "has no frames named c_<frame>.obj");
   writeObj(dir + "/a_0001.obj", m, m.positions);
-  expectInputError([&] { scanObjSequence(dir, "a"); }, dir, "frame 1 is there twice: a_0001.obj and a_1.obj");
+  test::expectInputError([&] { scanObjSequence(dir, "a"); }, dir, "frame 1 is there twice: a_0001.obj and a_1.obj");
 
   const std::string d2 = test::tempDir("objseq_count");
   writeObj(d2 + "/f_1.obj", m, m.positions);
   const Mesh bigger = test::gridMesh(3, 2, 1, 1);
   writeObj(d2 + "/f_2.obj", bigger, bigger.positions);
   const ObjSequenceFolder f = scanObjSequence(d2);
-  expectInputError([&] { readObjSequence(f, m.positions, 30); }, d2 + "/f_2.obj",
+  test::expectInputError([&] { readObjSequence(f, m.positions, 30); }, d2 + "/f_2.obj",
                    "has 12 vertices but the base has 9");
 }
 

@@ -15,16 +15,6 @@
 namespace ft {
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-void spit(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
-
 std::string hex(const std::string& bytes) {
   static const char* d = "0123456789abcdef";
   std::string s;
@@ -60,22 +50,11 @@ FrameFn from(const std::vector<Points>& frames) {
   return [&frames](size_t i, Points& out) { out = frames[i]; };
 }
 
-template <typename F>
-void expectInputError(F f, const std::string& path, const std::string& part) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError for " << path << " (wanted '" << part << "')";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), path);
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << "expected '" << part << "' in: " << e.what();
-  }
-}
-
 TEST(PointCache, Pc2HeaderAndFirstPointAreTheHandComputedBytes) {
   const auto frames = sampleFrames();
   const std::string path = test::tempDir("pc2_bytes") + "/a.pc2";
   writePc2(path, 3, 2, from(frames), 5.0, 0.5);
-  const std::string b = slurp(path);
+  const std::string b = test::slurp(path);
   ASSERT_EQ(b.size(), 32u + 2 * 3 * 12);
   // "POINTCACHE2\0", version 1, 3 points, start 5.0f (0x40a00000), rate 0.5f
   // (0x3f000000), 2 samples; all little endian.
@@ -91,7 +70,7 @@ TEST(PointCache, MddHeaderTimesAndFirstPointAreBigEndian) {
   const auto frames = sampleFrames();
   const std::string path = test::tempDir("mdd_bytes") + "/a.mdd";
   writeMdd(path, 3, {0.0, 0.5}, from(frames));
-  const std::string b = slurp(path);
+  const std::string b = test::slurp(path);
   ASSERT_EQ(b.size(), 8u + 2 * 4 + 2 * 3 * 12);
   // 2 frames, 3 points, times 0 and 0.5 s.
   EXPECT_EQ(hex(b.substr(0, 16)), "00 00 00 02 00 00 00 03 00 00 00 00 3f 00 00 00");
@@ -127,14 +106,14 @@ TEST(PointCache, WritersRefuseBadFramesAndLeaveNoFile) {
   namespace fs = std::filesystem;
   const std::string dir = test::tempDir("pc_write_bad");
   const std::string path = dir + "/a.pc2";
-  expectInputError([&] { writePc2(path, 4, 2, from(sampleFrames())); }, path, "frame 0 has 3 positions for 4 points");
+  test::expectInputError([&] { writePc2(path, 4, 2, from(sampleFrames())); }, path, "frame 0 has 3 positions for 4 points");
   std::vector<Points> nan = sampleFrames();
   nan[1][2].y() = std::nan("");
-  expectInputError([&] { writeMdd(dir + "/b.mdd", 3, {0, 1}, from(nan)); }, dir + "/b.mdd",
+  test::expectInputError([&] { writeMdd(dir + "/b.mdd", 3, {0, 1}, from(nan)); }, dir + "/b.mdd",
                    "frame 1 vertex 2 coordinate is not a finite number");
-  expectInputError([&] { writeMdd(dir + "/c.mdd", 3, {0, 0}, from(sampleFrames())); }, dir + "/c.mdd",
+  test::expectInputError([&] { writeMdd(dir + "/c.mdd", 3, {0, 0}, from(sampleFrames())); }, dir + "/c.mdd",
                    "times must increase");
-  expectInputError([&] { writePc2(dir + "/d.pc2", 0, 2, from(sampleFrames())); }, dir + "/d.pc2", "no points");
+  test::expectInputError([&] { writePc2(dir + "/d.pc2", 0, 2, from(sampleFrames())); }, dir + "/d.pc2", "no points");
   EXPECT_TRUE(fs::is_empty(dir));  // no output and no temporary left behind
 }
 
@@ -142,55 +121,55 @@ TEST(PointCache, BrokenPc2FilesAreInputErrorsNamingTheProblem) {
   const std::string dir = test::tempDir("pc2_bad");
   const std::string good = dir + "/good.pc2";
   writePc2(good, 3, 2, from(sampleFrames()));
-  const std::string bytes = slurp(good);
+  const std::string bytes = test::slurp(good);
   const std::string p = dir + "/bad.pc2";
 
-  spit(p, bytes.substr(0, bytes.size() - 1));
-  expectInputError([&] { readPc2(p); }, p, "truncated: the header says 3 points x 2 frames (104 bytes), the file has 103 bytes");
-  spit(p, bytes + "x");
-  expectInputError([&] { readPc2(p); }, p, "wrong size: the header says 3 points x 2 frames (104 bytes), the file has 105");
-  spit(p, bytes.substr(0, 20));
-  expectInputError([&] { readPc2(p); }, p, "a PC2 header needs 32");
-  spit(p, "POINTCACHE3" + bytes.substr(11));
-  expectInputError([&] { readPc2(p); }, p, "no POINTCACHE2 signature");
-  spit(p, bytes.substr(0, 12) + le32(2) + bytes.substr(16));
-  expectInputError([&] { readPc2(p); }, p, "PC2 version 2 is not supported");
-  spit(p, bytes.substr(0, 16) + le32(0xffffffffu) + bytes.substr(20));
-  expectInputError([&] { readPc2(p); }, p, "negative point count -1");
-  spit(p, bytes.substr(0, 16) + le32(0) + bytes.substr(20, 8) + le32(0x7fffffff));
-  expectInputError([&] { readPc2(p); }, p, "the header says 0 points");
+  test::spit(p, bytes.substr(0, bytes.size() - 1));
+  test::expectInputError([&] { readPc2(p); }, p, "truncated: the header says 3 points x 2 frames (104 bytes), the file has 103 bytes");
+  test::spit(p, bytes + "x");
+  test::expectInputError([&] { readPc2(p); }, p, "wrong size: the header says 3 points x 2 frames (104 bytes), the file has 105");
+  test::spit(p, bytes.substr(0, 20));
+  test::expectInputError([&] { readPc2(p); }, p, "a PC2 header needs 32");
+  test::spit(p, "POINTCACHE3" + bytes.substr(11));
+  test::expectInputError([&] { readPc2(p); }, p, "no POINTCACHE2 signature");
+  test::spit(p, bytes.substr(0, 12) + le32(2) + bytes.substr(16));
+  test::expectInputError([&] { readPc2(p); }, p, "PC2 version 2 is not supported");
+  test::spit(p, bytes.substr(0, 16) + le32(0xffffffffu) + bytes.substr(20));
+  test::expectInputError([&] { readPc2(p); }, p, "negative point count -1");
+  test::spit(p, bytes.substr(0, 16) + le32(0) + bytes.substr(20, 8) + le32(0x7fffffff));
+  test::expectInputError([&] { readPc2(p); }, p, "the header says 0 points");
   // A header asking for 2^31 x 2^31 positions in a 32-byte file must fail on
   // the size check, before any allocation.
-  spit(p, bytes.substr(0, 16) + le32(0x7fffffff) + bytes.substr(20, 8) + le32(0x7fffffff));
-  expectInputError([&] { readPc2(p); }, p, "(more bytes than any file holds), the file has 32 bytes");
-  expectInputError([&] { readPointCacheInfo(p); }, p, "truncated");
-  spit(p, bytes.substr(0, 16) + le32(1000000) + bytes.substr(20, 8) + le32(1000000));
-  expectInputError([&] { readPc2(p); }, p, "(12000000000032 bytes), the file has 32 bytes");
-  expectInputError([&] { readPc2(dir + "/none.pc2"); }, dir + "/none.pc2", "file not found");
-  expectInputError([&] { readPointCacheInfo(dir); }, dir, "not a regular file");
+  test::spit(p, bytes.substr(0, 16) + le32(0x7fffffff) + bytes.substr(20, 8) + le32(0x7fffffff));
+  test::expectInputError([&] { readPc2(p); }, p, "(more bytes than any file holds), the file has 32 bytes");
+  test::expectInputError([&] { readPointCacheInfo(p); }, p, "truncated");
+  test::spit(p, bytes.substr(0, 16) + le32(1000000) + bytes.substr(20, 8) + le32(1000000));
+  test::expectInputError([&] { readPc2(p); }, p, "(12000000000032 bytes), the file has 32 bytes");
+  test::expectInputError([&] { readPc2(dir + "/none.pc2"); }, dir + "/none.pc2", "file not found");
+  test::expectInputError([&] { readPointCacheInfo(dir); }, dir, "not a regular file");
 }
 
 TEST(PointCache, BrokenMddFilesAreInputErrorsNamingTheProblem) {
   const std::string dir = test::tempDir("mdd_bad");
   const std::string good = dir + "/good.mdd";
   writeMdd(good, 3, {0, 0.5}, from(sampleFrames()));
-  const std::string bytes = slurp(good);
+  const std::string bytes = test::slurp(good);
   const std::string p = dir + "/bad.mdd";
-  spit(p, bytes.substr(0, bytes.size() - 12));
-  expectInputError([&] { readMdd(p); }, p, "truncated: the header says 3 points x 2 frames (88 bytes), the file has 76");
-  spit(p, bytes.substr(0, 5));
-  expectInputError([&] { readMdd(p); }, p, "an MDD header needs 8");
+  test::spit(p, bytes.substr(0, bytes.size() - 12));
+  test::expectInputError([&] { readMdd(p); }, p, "truncated: the header says 3 points x 2 frames (88 bytes), the file has 76");
+  test::spit(p, bytes.substr(0, 5));
+  test::expectInputError([&] { readMdd(p); }, p, "an MDD header needs 8");
   // 2^31-1 frames: the times alone would be 8 GiB.
-  spit(p, be32(0x7fffffff) + be32(3));
-  expectInputError([&] { readPointCacheInfo(p); }, p, "truncated: the header says 3 points x 2147483647 frames");
-  spit(p, be32(0x80000000u) + be32(3));
-  expectInputError([&] { readMdd(p); }, p, "negative frame count");
-  spit(p, be32(1) + be32(0) + be32(0));
-  expectInputError([&] { readMdd(p); }, p, "the header says 0 points");
-  spit(p, bytes.substr(0, 8) + be32(0x7fc00000u) + bytes.substr(12));  // a NaN time
-  expectInputError([&] { readMdd(p); }, p, "time of frame 0 is not a finite number");
-  spit(dir + "/x.abc", bytes);
-  expectInputError([&] { readPointCacheInfo(dir + "/x.abc"); }, dir + "/x.abc", "not .pc2 or .mdd");
+  test::spit(p, be32(0x7fffffff) + be32(3));
+  test::expectInputError([&] { readPointCacheInfo(p); }, p, "truncated: the header says 3 points x 2147483647 frames");
+  test::spit(p, be32(0x80000000u) + be32(3));
+  test::expectInputError([&] { readMdd(p); }, p, "negative frame count");
+  test::spit(p, be32(1) + be32(0) + be32(0));
+  test::expectInputError([&] { readMdd(p); }, p, "the header says 0 points");
+  test::spit(p, bytes.substr(0, 8) + be32(0x7fc00000u) + bytes.substr(12));  // a NaN time
+  test::expectInputError([&] { readMdd(p); }, p, "time of frame 0 is not a finite number");
+  test::spit(dir + "/x.abc", bytes);
+  test::expectInputError([&] { readPointCacheInfo(dir + "/x.abc"); }, dir + "/x.abc", "not .pc2 or .mdd");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "test_support.h"
 
+#include <fstream>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -81,6 +82,16 @@ Mesh slitFace(int nx, int ny, Landmarks* lms) {
     lms->chin = lms->vertex[13];
   }
   return m;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void spit(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
 std::vector<int> permutation(size_t n, unsigned seed) {

@@ -2,8 +2,11 @@
 // project's own data and to ../shared (which may be absent).
 #pragma once
 #include "facetransfer/landmarks.h"
+#include "facetransfer/error.h"
 #include "facetransfer/mesh.h"
 #include "facetransfer/transfer.h"
+
+#include <gtest/gtest.h>
 
 #include <string>
 
@@ -32,6 +35,24 @@ inline Settings vertexMethod() {
   Settings s;
   s.method = Method::Vertex;
   return s;
+}
+
+/// A file's bytes, and a file made of bytes (test fixtures).
+std::string slurp(const std::string& path);
+void spit(const std::string& path, const std::string& bytes);
+
+/// Runs f and expects an InputError for `file` whose message names it and has `part`.
+template <typename F>
+void expectInputError(F f, const std::string& file, const std::string& part) {
+  try {
+    f();
+    ADD_FAILURE() << "no InputError (wanted '" << part << "')";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.file(), file);
+    EXPECT_NE(what.find(file), std::string::npos) << what;
+    EXPECT_NE(what.find(part), std::string::npos) << "expected '" << part << "' in: " << what;
+  }
 }
 
 /// A random permutation of 0..n-1 (fixed seed).
