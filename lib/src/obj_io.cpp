@@ -6,6 +6,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -44,6 +45,13 @@ struct Cursor {
     skipSpace();
     if (p < end && *p == '+') ++p;  // from_chars does not take a leading '+'
     auto r = std::from_chars(p, end, out);
+    if (r.ec == std::errc::result_out_of_range) {
+      // 1e999 is a number, just not a double: take strtod's inf (or 0 for
+      // 1e-999), so the caller reports it as infinite rather than missing.
+      out = std::strtod(std::string(p, r.ptr).c_str(), nullptr);
+      p = r.ptr;
+      return true;
+    }
     if (r.ec != std::errc()) return false;
     p = r.ptr;
     return true;
@@ -88,8 +96,11 @@ void checkFinite(const std::string& path, size_t line, const Vec3& v) {
 
 }  // namespace
 
-Points readObjPositions(const std::string& path) {
-  const std::string text = slurp(path);
+Points readObjPositions(const std::string& path) { return parseObjPositions(slurp(path), path); }
+
+Mesh readObj(const std::string& path) { return parseObj(slurp(path), path); }
+
+Points parseObjPositions(const std::string& text, const std::string& path) {
   Points pts;
   pts.reserve(text.size() / 40);
   forEachLine(text, [&](Cursor c, size_t line) {
@@ -106,8 +117,7 @@ Points readObjPositions(const std::string& path) {
   return pts;
 }
 
-Mesh readObj(const std::string& path) {
-  const std::string text = slurp(path);
+Mesh parseObj(const std::string& text, const std::string& path) {
   Mesh m;
   m.name = path;
   m.positions.reserve(text.size() / 40);

@@ -18,15 +18,22 @@ Points readObjPositions(const std::string& path);
 
 Mesh readObj(const std::string& path);
 
+/// The same readers on text already in memory (the fuzzers' entry points);
+/// `path` only names the input in messages.
+Mesh parseObj(const std::string& text, const std::string& path);
+Points parseObjPositions(const std::string& text, const std::string& path);
+
 /// Writes the mesh with `positions` in place of its own (same count), keeping
 /// its polygons, UVs and per-corner normal indices; normals are recomputed
 /// for the new positions. Written to a temporary file and renamed.
 void writeObj(const std::string& path, const Mesh& mesh, const Points& positions,
               const std::string& header = "");
 
-/// Writes through `fill` into `path.tmp-XXXX` in the same folder, flushes,
-/// and renames over `path`; on any failure the temporary is removed and the
-/// old file (if any) is untouched.
+/// Writes through `fill` into `path.tmp-<pid>-<n>` in the same folder,
+/// flushes and fsyncs it, renames it over `path` and fsyncs the folder. On
+/// any failure the temporary is removed and the old file (if any) is
+/// untouched; a process killed mid-write leaves the old file too, and its
+/// temporary is removed by the next write of the same path.
 void writeFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& fill);
 
 /// The lower-case extension without the dot ("obj", "glb").
