@@ -5,6 +5,7 @@ add_library(facetransfer_core STATIC
   src/cluster_transfer.cpp
   src/eval.cpp
   src/gltf_io.cpp
+  src/json_guard.cpp
   src/landmarks.cpp
   src/matching.cpp
   src/mesh.cpp

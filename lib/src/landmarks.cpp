@@ -2,9 +2,11 @@
 
 #include "facetransfer/error.h"
 #include "facetransfer/io.h"
+#include "facetransfer/json_guard.h"
 
 #include <nlohmann/json.hpp>
 
+#include <climits>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -32,17 +34,44 @@ int nearestVertex(const Mesh& mesh, const Vec3& p) {
   return best;
 }
 
+// get<int>() would wrap 4294967301 around to vertex 5, which looks valid.
+bool toInt(const json& j, int& out) {
+  if (j.is_number_unsigned()) {
+    const auto u = j.get<uint64_t>();
+    if (u > static_cast<uint64_t>(INT_MAX)) return false;
+    out = static_cast<int>(u);
+    return true;
+  }
+  if (j.is_number_integer()) {
+    const auto v = j.get<int64_t>();
+    if (v < INT_MIN || v > INT_MAX) return false;
+    out = static_cast<int>(v);
+    return true;
+  }
+  return false;
+}
+
+int readIndex(const json& j, const std::string& what, const Mesh& mesh, std::vector<std::string>& problems) {
+  int v = -1;
+  if (!toInt(j, v)) {
+    problems.push_back(what + " vertex " + j.dump() + " is out of range (the mesh has " +
+                       std::to_string(mesh.vertexCount()) + " vertices)");
+    return -1;
+  }
+  return v;
+}
+
 // A point given either as a vertex index or as a position snapped to the
 // nearest vertex. Problems are collected, not thrown, so the user sees all.
 int readPoint(const json& j, const std::string& what, const Mesh& mesh,
               std::vector<std::string>& problems) {
-  if (j.is_number_integer()) return j.get<int>();
+  if (j.is_number_integer()) return readIndex(j, what, mesh, problems);
   if (j.is_object() && j.contains("vertex")) {
     if (!j["vertex"].is_number_integer()) {
       problems.push_back(what + ": 'vertex' must be an integer");
       return -1;
     }
-    return j["vertex"].get<int>();
+    return readIndex(j["vertex"], what, mesh, problems);
   }
   const json* pos = nullptr;
   if (j.is_object() && j.contains("position")) pos = &j["position"];
@@ -73,6 +102,7 @@ std::string joinProblems(const std::vector<std::string>& problems) {
 }  // namespace
 
 Landmarks parseLandmarks(const std::string& text, const std::string& file, const Mesh& mesh) {
+  checkJsonNesting(text, file);
   json j;
   try {
     j = json::parse(text);
@@ -80,9 +110,11 @@ Landmarks parseLandmarks(const std::string& text, const std::string& file, const
     throw InputError(file, std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) throw InputError(file, "expected a JSON object");
-  const std::string format = j.value("format", std::string());
+  const auto f = j.find("format");
+  const std::string format = f != j.end() && f->is_string() ? f->get<std::string>() : std::string();
   if (format != "facetransfer-landmarks/1")
-    throw InputError(file, "format must be \"facetransfer-landmarks/1\" (found \"" + format + "\")");
+    throw InputError(file, "format must be \"facetransfer-landmarks/1\" (found " +
+                               (f == j.end() ? std::string("none") : f->dump()) + ")");
   Landmarks lms;
   lms.mesh = j.contains("mesh") && j["mesh"].is_string() ? j["mesh"].get<std::string>() : "";
   std::vector<std::string> problems;
@@ -108,9 +140,9 @@ Landmarks parseLandmarks(const std::string& text, const std::string& file, const
         problems.push_back("a landmark without an integer 'id'");
         continue;
       }
-      const int id = e["id"].get<int>();
-      if (id < 1 || id > kLandmarkCount) {
-        problems.push_back("landmark id " + std::to_string(id) + " is not in 1..14");
+      int id = 0;
+      if (!toInt(e["id"], id) || id < 1 || id > kLandmarkCount) {
+        problems.push_back("landmark id " + e["id"].dump() + " is not in 1..14");
         continue;
       }
       const std::string expected = kLandmarkNames[id - 1];
@@ -150,7 +182,10 @@ void validateLandmarks(const Landmarks& lms, const Mesh& mesh, const std::string
     }
     return true;
   };
-  bool allIn = inRange(lms.forehead, "scale point forehead") & inRange(lms.chin, "scale point chin");
+  // Both checked, so both are reported.
+  const bool foreheadIn = inRange(lms.forehead, "scale point forehead");
+  const bool chinIn = inRange(lms.chin, "scale point chin");
+  bool allIn = foreheadIn && chinIn;
   for (int i = 0; i < kLandmarkCount; ++i)
     allIn &= inRange(lms.vertex[i], "landmark " + std::to_string(i + 1) + " (" + kLandmarkNames[i] + ")");
   if (allIn) {
@@ -183,7 +218,7 @@ std::string landmarksToJson(const Landmarks& lms) {
   j["landmarks"] = json::array();
   for (int i = 0; i < kLandmarkCount; ++i)
     j["landmarks"].push_back({{"id", i + 1}, {"name", kLandmarkNames[i]}, {"vertex", lms.vertex[i]}});
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";  // a mesh name from a non-UTF-8 path
 }
 
 void writeLandmarks(const std::string& path, const Landmarks& lms) {

@@ -2,6 +2,7 @@
 
 #include "facetransfer/error.h"
 #include "facetransfer/io.h"
+#include "facetransfer/json_guard.h"
 
 #include <nlohmann/json.hpp>
 
@@ -65,13 +66,15 @@ std::vector<double> Timeline::keyTimes() const {
 
 Timeline parseTimeline(const std::string& text, const std::string& file) {
   using nlohmann::json;
+  checkJsonNesting(text, file);
   json j;
   try {
     j = json::parse(text);
   } catch (const json::exception& e) {
     throw InputError(file, std::string("not valid JSON: ") + e.what());
   }
-  if (!j.is_object() || j.value("format", std::string()) != "facetransfer-timeline/1")
+  // value() would throw a type_error of its own for a "format" that is no string.
+  if (!j.is_object() || !j.contains("format") || j["format"] != "facetransfer-timeline/1")
     throw InputError(file, "format must be \"facetransfer-timeline/1\"");
   Timeline t;
   try {
@@ -95,7 +98,16 @@ Timeline parseTimeline(const std::string& text, const std::string& file) {
         clip.step = c.value("step", false);
         if (!std::isfinite(clip.start) || !std::isfinite(clip.end) || !(clip.end > clip.start))
           throw InputError(file, where + " (" + clip.pose + "): 'end' must be after 'start'");
-        if (!std::isfinite(clip.weight)) throw InputError(file, where + ": weight is not a number");
+        // Sampling goes from 0 to the last end at every frame, and glTF keys
+        // cannot be negative: bound the times so a typo cannot ask for 1e300 frames.
+        if (clip.start < 0 || clip.end > kMaxTimelineSeconds)
+          throw InputError(file, where + " (" + clip.pose + "): times must be within 0.." +
+                                     std::to_string(static_cast<int>(kMaxTimelineSeconds)) + " seconds");
+        if (!(std::abs(clip.weight) <= kMaxClipWeight))
+          throw InputError(file, where + " (" + clip.pose + "): weight must be within -100..100");
+        if (clip.end * t.fps > kMaxTimelineFrames)
+          throw InputError(file, where + " (" + clip.pose + "): the timeline would be longer than " +
+                                     std::to_string(static_cast<long>(kMaxTimelineFrames)) + " frames");
         t.clips.push_back(clip);
       }
     }
@@ -125,7 +137,7 @@ std::string timelineToJson(const Timeline& t) {
     if (c.step) e["step"] = true;
     j["clips"].push_back(e);
   }
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 void writeTimeline(const std::string& path, const Timeline& t) {

@@ -31,6 +31,10 @@ struct Timeline {
   std::vector<double> keyTimes() const;
 };
 
+/// Bounds that parseTimeline enforces: clip times in [0, kMaxTimelineSeconds],
+/// |weight| <= kMaxClipWeight, and at most kMaxTimelineFrames frames (duration x fps).
+constexpr double kMaxTimelineSeconds = 86400, kMaxClipWeight = 100, kMaxTimelineFrames = 1e6;
+
 /// `facetransfer-timeline/1` JSON. \throw InputError with the file and problem.
 Timeline readTimeline(const std::string& path);
 Timeline parseTimeline(const std::string& text, const std::string& file);
