@@ -21,7 +21,9 @@
 
 #include "facetransfer/error.h"
 #include "facetransfer/io.h"
+#include "facetransfer/json_guard.h"
 
+#include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
 #include <Eigen/Geometry>
@@ -63,36 +65,107 @@ std::string oneLine(std::string s) {
   return s;
 }
 
-tinygltf::Model loadModel(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open the file");
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  in.seekg(0, std::ios::beg);
-  if (size < 0) throw InputError(path, "cannot read the file");
-  if (size == 0) throw InputError(path, "the file is empty");
-  if (static_cast<uint64_t>(size) >= std::numeric_limits<uint32_t>::max())
-    throw InputError(path, "larger than 4 GiB: glTF files that big are not supported");
-  std::vector<unsigned char> bytes(static_cast<size_t>(size));
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) throw InputError(path, "cannot read the file");
+// Our own file callbacks for tinygltf: only regular files are read (a FIFO
+// named by a buffer URI would block, a device would never end), paths are
+// taken literally, and input given in memory may not reach the disk at all.
+struct FileAccess {
+  bool allowed = false;
+};
 
-  const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+bool fsExists(const std::string& path, void* user) {
+  std::error_code ec;
+  return static_cast<FileAccess*>(user)->allowed && std::filesystem::is_regular_file(path, ec);
+}
+
+std::string fsExpand(const std::string& path, void*) { return path; }
+
+bool fsRead(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  if (!static_cast<FileAccess*>(user)->allowed) {
+    *err = "external files cannot be used by a glTF given in memory";
+    return false;
+  }
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    *err = "not a regular file";
+    return false;
+  }
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size >= std::numeric_limits<uint32_t>::max()) {
+    *err = ec ? ec.message() : "larger than 4 GiB";
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  out->resize(static_cast<size_t>(size));
+  if (!in || !in.read(reinterpret_cast<char*>(out->data()), static_cast<std::streamsize>(size))) {
+    *err = "cannot read the file";
+    return false;
+  }
+  return true;
+}
+
+bool fsWrite(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  *err = "FaceTransfer writes glTF through its own atomic writer";
+  return false;
+}
+
+uint32_t le32(const unsigned char* p) {
+  uint32_t v;
+  std::memcpy(&v, p, 4);
+  return v;
+}
+
+// tinygltf 2.7 lets a BIN chunk's length run 8 bytes past the end of the data
+// (it forgets the chunk's own header) and then copies from there, so the
+// chunk layout is checked here first.
+void checkGlbLayout(const unsigned char* b, size_t size, const std::string& path) {
+  if (size < 20) throw InputError(path, "GLB: " + str(size) + " bytes is shorter than a GLB header (20 bytes)");
+  const uint32_t version = le32(b + 4), length = le32(b + 8), jsonLength = le32(b + 12), jsonType = le32(b + 16);
+  if (version != 2) throw InputError(path, "GLB: version " + std::to_string(version) + " (only 2 is supported)");
+  if (length > size)
+    throw InputError(path, "GLB: the header gives a length of " + std::to_string(length) +
+                               " bytes, but the file has only " + str(size));
+  if (jsonType != 0x4E4F534Au) throw InputError(path, "GLB: the first chunk is not JSON");
+  if (jsonLength == 0 || jsonLength > length - 20)
+    throw InputError(path, "GLB: JSON chunk length " + std::to_string(jsonLength) + " runs past the end of the data (" +
+                               std::to_string(length) + " bytes)");
+  const size_t binAt = 20 + size_t(jsonLength);
+  if (binAt == length) return;
+  if (length - binAt < 8)
+    throw InputError(path, "GLB: " + str(length - binAt) + " bytes after the JSON chunk are too few for a chunk header");
+  const uint32_t binLength = le32(b + binAt);
+  if (binLength > length - binAt - 8)
+    throw InputError(path, "GLB: BIN chunk length " + std::to_string(binLength) + " runs past the end of the data (" +
+                               str(length - binAt - 8) + " bytes left)");
+}
+
+/// Parses glTF or GLB bytes. `baseDir` resolves external buffers; empty means
+/// the input came from memory and external files are refused.
+tinygltf::Model loadModelFromBytes(const unsigned char* data, size_t size, const std::string& path,
+                                   const std::string& baseDir) {
+  if (size == 0) throw InputError(path, "the file is empty");
+  if (size >= std::numeric_limits<uint32_t>::max())
+    throw InputError(path, "larger than 4 GiB: glTF files that big are not supported");
+  const bool binary = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
   if (!binary && extensionOf(path) == "glb")
     throw InputError(path, "not a binary glTF (GLB) file: it does not start with 'glTF'");
+  if (binary) {
+    checkGlbLayout(data, size, path);
+    checkJsonNesting(reinterpret_cast<const char*>(data) + 20, le32(data + 12), path);
+  } else {
+    checkJsonNesting(reinterpret_cast<const char*>(data), size, path);
+  }
 
-  std::string baseDir = std::filesystem::path(path).parent_path().string();
-  if (baseDir.empty()) baseDir = ".";
-
+  FileAccess access{!baseDir.empty()};
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&skipImage, nullptr);
+  loader.SetFsCallbacks({&fsExists, &fsExpand, &fsRead, &fsWrite, &access});
   tinygltf::Model model;
   std::string err, warn;
   bool ok = false;
   try {
-    const auto n = static_cast<unsigned int>(bytes.size());
-    ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), n, baseDir)
-                : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
-                                             n, baseDir);
+    const auto n = static_cast<unsigned int>(size);
+    ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, n, baseDir)
+                : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(data), n, baseDir);
   } catch (const std::exception& e) {
     err = e.what();
     ok = false;
@@ -106,6 +179,25 @@ tinygltf::Model loadModel(const std::string& path) {
     if (ext == "KHR_draco_mesh_compression" || ext == "EXT_meshopt_compression")
       throw InputError(path, "requires the extension " + ext + ", which FaceTransfer cannot decode");
   return model;
+}
+
+tinygltf::Model loadModel(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError(path, std::filesystem::exists(path, ec) ? "not a regular file" : "file not found");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open the file");
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size < 0) throw InputError(path, "cannot read the file");
+  if (static_cast<uint64_t>(size) >= std::numeric_limits<uint32_t>::max())
+    throw InputError(path, "larger than 4 GiB: glTF files that big are not supported");
+  std::vector<unsigned char> bytes(static_cast<size_t>(size));
+  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size)) throw InputError(path, "cannot read the file");
+  std::string baseDir = std::filesystem::path(path).parent_path().string();
+  if (baseDir.empty()) baseDir = ".";
+  return loadModelFromBytes(bytes.data(), bytes.size(), path, baseDir);
 }
 
 // ---------------------------------------------------------------------------
@@ -762,6 +854,14 @@ public:
   }
 };
 
+/// glTF is UTF-8 and tinygltf's serializer throws on anything else; pose
+/// names come from file names, which may be any bytes. Invalid bytes become
+/// U+FFFD, as file managers show them.
+std::string validUtf8(const std::string& s) {
+  using nlohmann::json;
+  return json::parse(json(s).dump(-1, ' ', false, json::error_handler_t::replace)).get<std::string>();
+}
+
 /// Narrows to float, refusing what float cannot hold.
 float toFloat(double x, const std::string& path, const std::string& what) {
   const float f = static_cast<float>(x);
@@ -781,13 +881,9 @@ std::vector<float> packVec3(const Points& p, const std::string& path, const std:
 
 // ---------------------------------------------------------------------------
 
-Mesh readGltfMesh(const std::string& path) {
-  const tinygltf::Model model = loadModel(path);
-  return loadMesh(model, path, false).mesh;
-}
+namespace {
 
-BaseModel readGltfBase(const std::string& path) {
-  const tinygltf::Model model = loadModel(path);
+BaseModel baseFromModel(const tinygltf::Model& model, const std::string& path) {
   Loaded l = loadMesh(model, path, true);
   if (l.targets.empty()) throw InputError(path, "has no morph targets: a base needs blendshapes");
   BaseModel base;
@@ -796,6 +892,22 @@ BaseModel readGltfBase(const std::string& path) {
   base.sequences = weightAnimations(model, path, l.placement.node, base.poses.size());
   base.neutral = std::move(l.mesh);
   return base;
+}
+
+const unsigned char* bytesOf(const std::string& s) { return reinterpret_cast<const unsigned char*>(s.data()); }
+
+}  // namespace
+
+Mesh readGltfMesh(const std::string& path) { return loadMesh(loadModel(path), path, false).mesh; }
+
+BaseModel readGltfBase(const std::string& path) { return baseFromModel(loadModel(path), path); }
+
+Mesh parseGltfMesh(const std::string& bytes, const std::string& name) {
+  return loadMesh(loadModelFromBytes(bytesOf(bytes), bytes.size(), name, ""), name, false).mesh;
+}
+
+BaseModel parseGltfBase(const std::string& bytes, const std::string& name) {
+  return baseFromModel(loadModelFromBytes(bytesOf(bytes), bytes.size(), name, ""), name);
 }
 
 void writeGltf(const std::string& path, const Mesh& mesh, const Points& neutral,
@@ -872,7 +984,7 @@ void writeGltf(const std::string& path, const Mesh& mesh, const Points& neutral,
     prim.targets.push_back({{"POSITION", b.floats(packVec3(targets[k], path, "target '" + targetNames[k] + "'"),
                                                   TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true)}});
 
-  std::string stem = std::filesystem::path(mesh.name).stem().string();
+  std::string stem = validUtf8(std::filesystem::path(mesh.name).stem().string());
   if (stem.empty()) stem = "FaceTransfer";
   tinygltf::Mesh gm;
   gm.name = stem;
@@ -880,7 +992,7 @@ void writeGltf(const std::string& path, const Mesh& mesh, const Points& neutral,
   if (!targets.empty()) {
     gm.weights.assign(targets.size(), 0.0);
     tinygltf::Value::Array names;
-    for (const auto& s : targetNames) names.emplace_back(s);
+    for (const auto& s : targetNames) names.emplace_back(validUtf8(s));
     tinygltf::Value::Object extras;
     extras["targetNames"] = tinygltf::Value(std::move(names));
     gm.extras = tinygltf::Value(std::move(extras));
@@ -918,7 +1030,7 @@ void writeGltf(const std::string& path, const Mesh& mesh, const Points& neutral,
       for (double w : A.weights[k]) weights.push_back(toFloat(w, path, key + " weight"));
     }
     tinygltf::Animation anim;
-    anim.name = A.name;
+    anim.name = validUtf8(A.name);
     tinygltf::AnimationSampler s;
     s.input = b.floats(times, TINYGLTF_TYPE_SCALAR, 0, true);
     s.output = b.floats(weights, TINYGLTF_TYPE_SCALAR, 0, false);

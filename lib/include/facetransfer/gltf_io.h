@@ -23,6 +23,12 @@ Mesh readGltfMesh(const std::string& path);
 /// \throw InputError if there are no morph targets.
 BaseModel readGltfBase(const std::string& path);
 
+/// The same on the bytes of a .gltf or .glb held in memory (the fuzzers'
+/// entry points); `name` names the input in messages and decides, by its
+/// extension, whether non-GLB bytes are an error. External buffers are refused.
+Mesh parseGltfMesh(const std::string& bytes, const std::string& name);
+BaseModel parseGltfBase(const std::string& bytes, const std::string& name);
+
 struct WeightsAnimation {
   std::string name = "FaceTransfer";
   std::vector<double> times;                ///< seconds
