@@ -6,9 +6,16 @@
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
 
+#include <algorithm>
+#include <cctype>
+#include <climits>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace ft {
 namespace {
@@ -19,11 +26,191 @@ struct DoubleTraits : public OpenMesh::DefaultTraits {
 };
 using OMPoly = OpenMesh::PolyMesh_ArrayKernelT<DoubleTraits>;
 
+// What a PLY or OFF header announces. OpenMesh reserves memory for these
+// counts before it reads one element (`element vertex 999999999999` asks for
+// terabytes), loops forever on a PLY header without end_header, silently
+// drops faces it cannot use, and duplicates vertices to read non-manifold
+// faces, so the header is checked first and the result against it after.
+struct Announced {
+  long long vertices = -1, faces = -1;
+};
+
+[[noreturn]] void headerFail(const std::string& path, const std::string& what) { throw InputError(path, what); }
+
+long long parseCount(const std::string& tok, const std::string& path, const std::string& what) {
+  if (tok.empty() || tok.size() > 18 || tok.find_first_not_of("0123456789") != std::string::npos)
+    headerFail(path, what + ": count '" + tok + "' is not a whole number below 10^18");
+  const long long n = std::stoll(tok);
+  if (n > INT_MAX) headerFail(path, what + ": count " + tok + " is more than FaceTransfer can index");
+  return n;
+}
+
+void checkFits(const std::string& path, const std::string& what, long long count, long long minBytes,
+               long long available) {
+  if (minBytes > 0 && count > (available + 1) / minBytes)
+    headerFail(path, what + ": " + std::to_string(count) + " announced, but the " + std::to_string(available) +
+                         " bytes after the header can hold at most " + std::to_string((available + 1) / minBytes));
+}
+
+std::string readHead(const std::string& path, size_t limit) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(limit, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(limit));
+  head.resize(static_cast<size_t>(in.gcount()));
+  return head;
+}
+
+Announced checkPlyHeader(const std::string& path, long long fileSize) {
+  const std::string head = readHead(path, 1 << 16);
+  size_t end = head.find("end_header");
+  if (end == std::string::npos) headerFail(path, "PLY header has no end_header line (in its first 64 KiB)");
+  end = head.find('\n', end);
+  const long long body = fileSize - static_cast<long long>(end == std::string::npos ? head.size() : end + 1);
+  std::istringstream lines(head.substr(0, end));
+  bool ascii = true;
+  struct Element {
+    std::string name;
+    long long count = 0, minBytes = 0;
+  };
+  std::vector<Element> elements;
+  auto scalarSize = [&](const std::string& t) -> long long {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
+    if (t == "double" || t == "float64") return 8;
+    headerFail(path, "PLY header: unknown property type '" + t + "'");
+  };
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream w(line);
+    std::string key;
+    w >> key;
+    if (key == "format") {
+      std::string f;
+      w >> f;
+      ascii = f == "ascii";
+    } else if (key == "element") {
+      std::string name, count;
+      w >> name >> count;
+      elements.push_back({name, parseCount(count, path, "PLY element '" + name + "'"), 0});
+    } else if (key == "property" && !elements.empty()) {
+      std::string type;
+      w >> type;
+      if (type == "list") {
+        std::string countType, itemType;
+        w >> countType >> itemType;
+        elements.back().minBytes += ascii ? 2 : scalarSize(countType);
+        if (!ascii) scalarSize(itemType);
+      } else {
+        elements.back().minBytes += ascii ? 2 : scalarSize(type);
+      }
+    }
+  }
+  Announced a;
+  long long left = body;
+  for (const auto& e : elements) {
+    checkFits(path, "PLY element '" + e.name + "'", e.count, e.minBytes, left);
+    left -= e.count * e.minBytes;
+    if (e.name == "vertex") a.vertices = e.count;
+    if (e.name == "face") a.faces = e.count;
+  }
+  return a;
+}
+
+Announced checkOffHeader(const std::string& path, long long fileSize) {
+  const std::string head = readHead(path, 1 << 16);
+  // Tokens up to the three counts, skipping # comments.
+  size_t p = 0;
+  auto token = [&]() {
+    for (;;) {
+      while (p < head.size() && std::isspace(static_cast<unsigned char>(head[p]))) ++p;
+      if (p < head.size() && head[p] == '#') {
+        while (p < head.size() && head[p] != '\n') ++p;
+        continue;
+      }
+      break;
+    }
+    const size_t b = p;
+    while (p < head.size() && !std::isspace(static_cast<unsigned char>(head[p]))) ++p;
+    return head.substr(b, p - b);
+  };
+  const std::string magic = token();
+  const size_t off = magic.find("OFF");
+  if (off == std::string::npos) headerFail(path, "OFF header: the file does not start with OFF");
+  if (magic.find('n') != std::string::npos && magic.find('n') < off) token();  // nOFF: the dimension
+  Announced a;
+  if (p < head.size()) {
+    const size_t save = p;
+    if (token() == "BINARY") {
+      // Binary counts follow the header line: accept either byte order's
+      // reading, since OpenMesh decides it, and bound the smaller one.
+      while (p < head.size() && head[p] != '\n') ++p;
+      ++p;
+      if (p + 12 > head.size()) headerFail(path, "OFF header: binary counts are missing");
+      long long nv = LLONG_MAX, nf = LLONG_MAX;
+      for (bool swap : {false, true}) {
+        uint32_t c[2];
+        std::memcpy(c, head.data() + p, 8);
+        if (swap)
+          for (auto& x : c) x = __builtin_bswap32(x);
+        nv = std::min<long long>(nv, c[0]);
+        nf = std::min<long long>(nf, c[1]);
+      }
+      const long long body = fileSize - static_cast<long long>(p + 12);
+      checkFits(path, "OFF vertices", nv, 12, body);
+      checkFits(path, "OFF faces", nf, 4, body - nv * 12);
+      a.vertices = nv;
+      a.faces = nf;
+      return a;
+    }
+    p = save;
+  }
+  a.vertices = parseCount(token(), path, "OFF vertex count");
+  a.faces = parseCount(token(), path, "OFF face count");
+  token();  // the edge count, which nothing uses
+  const long long body = fileSize - static_cast<long long>(p);
+  checkFits(path, "OFF vertices", a.vertices, 6, body);
+  checkFits(path, "OFF faces", a.faces, 2, body - a.vertices * 6);
+  return a;
+}
+
 Mesh readWithOpenMesh(const std::string& path) {
+  const std::string ext = extensionOf(path);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "not a regular file");
+  const auto fileSize = static_cast<long long>(std::filesystem::file_size(path, ec));
+  if (ec || fileSize == 0) throw InputError(path, "the file is empty");
+  Announced announced;
+  if (ext == "ply") announced = checkPlyHeader(path, fileSize);
+  if (ext == "off") announced = checkOffHeader(path, fileSize);
+
+  // OpenMesh writes its complaints to stdout/stderr; ours are the ones
+  // thrown below, one line each, as the CLI promises.
+  static const bool quiet = [] {
+    omerr().disable();
+    omlog().disable();
+    omout().disable();
+    return true;
+  }();
+  (void)quiet;
   OMPoly om;
   OpenMesh::IO::Options opt;
-  if (!OpenMesh::IO::read_mesh(om, path, opt))
-    throw InputError(path, "cannot read the file as " + extensionOf(path) + " (malformed or unsupported)");
+  bool ok = false;
+  try {
+    ok = OpenMesh::IO::read_mesh(om, path, opt);
+  } catch (const std::bad_alloc&) {
+    throw InputError(path, "out of memory while reading the file (are its counts plausible?)");
+  }
+  if (!ok) throw InputError(path, "cannot read the file as " + ext + " (malformed or unsupported)");
+  if (announced.vertices >= 0 && static_cast<long long>(om.n_vertices()) > announced.vertices)
+    throw InputError(path, "has non-manifold faces (an edge shared by more than two faces, or faces meeting only at "
+                           "a vertex), which the PLY/OFF reader can only load by adding " +
+                               std::to_string(om.n_vertices() - announced.vertices) +
+                               " vertices to the file's " + std::to_string(announced.vertices) +
+                               ": save the mesh as OBJ, whose reader keeps the vertices as they are");
+  if (announced.faces >= 0 && static_cast<long long>(om.n_faces()) < announced.faces)
+    throw InputError(path, "only " + std::to_string(om.n_faces()) + " of its " + std::to_string(announced.faces) +
+                               " faces could be read (a face with a vertex index out of range or repeated, or the "
+                               "file ends early)");
   Mesh m;
   m.name = path;
   m.positions.reserve(om.n_vertices());
