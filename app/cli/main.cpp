@@ -189,19 +189,19 @@ int runInfo(const std::string& path, bool asJson) {
     j["bbox_max"] = {hi.x(), hi.y(), hi.z()};
   }
   if (asJson) {
-    std::cout << j.dump(2) << "\n";
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";  // paths may be any bytes
     return 0;
   }
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (it.key() == "manifest" || it.key() == "morph_target_names") continue;
-    std::cout << it.key() << ": " << (it->is_string() ? it->get<std::string>() : it->dump()) << "\n";
+    std::cout << it.key() << ": " << (it->is_string() ? it->get<std::string>() : it->dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)) << "\n";
   }
   if (j.contains("morph_target_names") && !j["morph_target_names"].empty()) {
     std::cout << "morph_target_names:";
     for (const auto& n : j["morph_target_names"]) std::cout << " " << n.get<std::string>();
     std::cout << "\n";
   }
-  if (j.contains("manifest")) std::cout << "manifest: " << j["manifest"].dump() << "\n";
+  if (j.contains("manifest")) std::cout << "manifest: " << j["manifest"].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   return 0;
 }
 
@@ -232,7 +232,7 @@ int runRegions(const std::string& meshPath, const std::string& lmPath, const std
   for (int x : r.label)
     if (x >= 0) ++counts[x];
   j["region_sizes"] = counts;
-  const std::string text = j.dump() + "\n";
+  const std::string text = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   writeFileAtomic(out, [&](std::ostream& o) { o << text; });
   if (!ply.empty()) {
     // A vertex-coloured PLY, for a look in any viewer.
@@ -413,7 +413,7 @@ int runEval(const std::string& caseDir, const std::string& predDir, const std::s
     };
     j["pooled"] = rowJson(r.pooled);
     for (const auto& row : r.rows) j["per_expression"].push_back(rowJson(row));
-    const std::string text = j.dump(1) + "\n";
+    const std::string text = j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
     writeFileAtomic(jsonOut, [&](std::ostream& o) { o << text; });
   }
   return 0;

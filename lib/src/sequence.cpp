@@ -89,7 +89,8 @@ void writeObjSequence(const std::string& dir, const Mesh& mesh, size_t count,
   m["last_frame"] = o.startFrame + static_cast<long long>(count) - 1;
   m["frame_count"] = count;
   m["vertex_count"] = mesh.vertexCount();
-  const std::string text = m.dump(2) + "\n";
+  // --name and paths may be any bytes; JSON is UTF-8.
+  const std::string text = m.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   writeFileAtomic((fs::path(dir) / (o.name + ".json")).string(), [&](std::ostream& out) { out << text; });
   report(progress, "write OBJ sequence", 1.0);
 }
