@@ -60,53 +60,65 @@ std::string readHead(const std::string& path, size_t limit) {
   return head;
 }
 
+// OpenMesh 9's PLY header parser crashes (SEGV) on a property line before
+// any element, and loops forever on other malformed headers ("end_header"
+// inside a line, a property without a name), all found by fuzz_openmesh: so
+// a header passes only if every line is well formed.
 Announced checkPlyHeader(const std::string& path, long long fileSize) {
   const std::string head = readHead(path, 1 << 16);
-  size_t end = head.find("end_header");
-  if (end == std::string::npos) headerFail(path, "PLY header has no end_header line (in its first 64 KiB)");
-  end = head.find('\n', end);
-  const long long body = fileSize - static_cast<long long>(end == std::string::npos ? head.size() : end + 1);
-  std::istringstream lines(head.substr(0, end));
-  bool ascii = true;
+  bool ascii = true, ended = false;
   struct Element {
     std::string name;
     long long count = 0, minBytes = 0;
   };
   std::vector<Element> elements;
+  size_t lineNo = 0, pos = 0;
+  std::string at;
   auto scalarSize = [&](const std::string& t) -> long long {
     if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
     if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
     if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
     if (t == "double" || t == "float64") return 8;
-    headerFail(path, "PLY header: unknown property type '" + t + "'");
+    headerFail(path, at + "unknown property type '" + t + "'");
   };
-  for (std::string line; std::getline(lines, line);) {
-    std::istringstream w(line);
-    std::string key;
-    w >> key;
-    if (key == "format") {
-      std::string f;
-      w >> f;
-      ascii = f == "ascii";
-    } else if (key == "element") {
-      std::string name, count;
-      w >> name >> count;
-      elements.push_back({name, parseCount(count, path, "PLY element '" + name + "'"), 0});
-    } else if (key == "property" && !elements.empty()) {
-      std::string type;
-      w >> type;
-      if (type == "list") {
-        std::string countType, itemType;
-        w >> countType >> itemType;
-        elements.back().minBytes += ascii ? 2 : scalarSize(countType);
-        if (!ascii) scalarSize(itemType);
-      } else {
-        elements.back().minBytes += ascii ? 2 : scalarSize(type);
-      }
+  while (!ended) {
+    const size_t nl = head.find('\n', pos);
+    if (nl == std::string::npos) headerFail(path, "PLY header has no end_header line (in its first 64 KiB)");
+    std::istringstream w(head.substr(pos, nl - pos));
+    pos = nl + 1;
+    at = "PLY header line " + std::to_string(++lineNo) + ": ";
+    std::vector<std::string> t;
+    for (std::string x; w >> x;) t.push_back(x);
+    const std::string key = t.empty() ? std::string() : t[0];
+    if (lineNo == 1) {
+      if (key != "ply" || t.size() != 1) headerFail(path, at + "a PLY file starts with a line 'ply'");
+    } else if (key == "end_header" && t.size() == 1) {
+      ended = true;
+    } else if (key == "format" && t.size() == 3) {
+      if (t[1] != "ascii" && t[1] != "binary_little_endian" && t[1] != "binary_big_endian")
+        headerFail(path, at + "unknown format '" + t[1] + "'");
+      ascii = t[1] == "ascii";
+    } else if (key == "comment" || key == "obj_info") {
+    } else if (key == "element" && t.size() == 3) {
+      elements.push_back({t[1], parseCount(t[2], path, "PLY element '" + t[1] + "'"), 0});
+    } else if (key == "property" && elements.empty()) {
+      headerFail(path, at + "a property before any element");
+    } else if (key == "property" && t.size() == 3 && t[1] != "list") {
+      const long long size = scalarSize(t[1]);
+      elements.back().minBytes += ascii ? 2 : size;
+    } else if (key == "property" && t.size() == 5 && t[1] == "list") {
+      const long long countSize = scalarSize(t[2]);
+      scalarSize(t[3]);
+      elements.back().minBytes += ascii ? 2 : countSize;
+    } else {
+      const bool printable = std::all_of(key.begin(), key.end(), [](char c) { return c > ' ' && c < 127; });
+      headerFail(path, at + "not a PLY header line: '" +
+                           (key.empty() ? std::string("(empty)") : printable ? key : std::string("(binary bytes)")) +
+                           (t.size() > 1 ? " ..." : "") + "'");
     }
   }
   Announced a;
-  long long left = body;
+  long long left = fileSize - static_cast<long long>(pos);
   for (const auto& e : elements) {
     checkFits(path, "PLY element '" + e.name + "'", e.count, e.minBytes, left);
     left -= e.count * e.minBytes;
@@ -116,54 +128,55 @@ Announced checkPlyHeader(const std::string& path, long long fileSize) {
   return a;
 }
 
+// OpenMesh 9's OFF reader takes the magic word from the first few bytes and
+// the counts from the next line, whatever the rest of the first line holds
+// (fuzz_openmesh found "OFF<garbage>" asking for 90 billion vertices), and it
+// misreads '#' comments: so the first line must be the magic word alone and
+// the counts must follow it directly.
 Announced checkOffHeader(const std::string& path, long long fileSize) {
   const std::string head = readHead(path, 1 << 16);
-  // Tokens up to the three counts, skipping # comments.
-  size_t p = 0;
-  auto token = [&]() {
-    for (;;) {
-      while (p < head.size() && std::isspace(static_cast<unsigned char>(head[p]))) ++p;
-      if (p < head.size() && head[p] == '#') {
-        while (p < head.size() && head[p] != '\n') ++p;
-        continue;
-      }
-      break;
+  const size_t nl = head.find('\n');
+  std::istringstream first(head.substr(0, nl == std::string::npos ? head.size() : nl));
+  std::vector<std::string> t;
+  for (std::string x; first >> x;) t.push_back(x);
+  const std::string magic = t.empty() ? std::string() : t[0];
+  const size_t off = magic.size() >= 3 ? magic.size() - 3 : std::string::npos;
+  const bool known = off != std::string::npos && magic.compare(off, 3, "OFF") == 0 &&
+                     magic.find_first_not_of("STCN4n") >= off;
+  if (!known) headerFail(path, "OFF header: the first line must be OFF (or COFF, NOFF, 4OFF, STOFF, nOFF, ...)");
+  const bool binary = t.size() == 2 && t[1] == "BINARY";
+  if (t.size() > (binary ? 2u : 1u))
+    headerFail(path, "OFF header: the counts must be on the line after '" + magic + "', and the line holds nothing else");
+  size_t p = nl == std::string::npos ? head.size() : nl + 1;
+  Announced a;
+  if (binary) {
+    // Either byte order's reading could be OpenMesh's: bound the smaller.
+    if (p + 12 > head.size()) headerFail(path, "OFF header: binary counts are missing");
+    long long nv = LLONG_MAX, nf = LLONG_MAX;
+    for (bool swap : {false, true}) {
+      uint32_t c[2];
+      std::memcpy(c, head.data() + p, 8);
+      if (swap)
+        for (auto& x : c) x = __builtin_bswap32(x);
+      nv = std::min<long long>(nv, c[0]);
+      nf = std::min<long long>(nf, c[1]);
     }
+    const long long body = fileSize - static_cast<long long>(p + 12);
+    checkFits(path, "OFF vertices", nv, 12, body);
+    checkFits(path, "OFF faces", nf, 4, body - nv * 12);
+    a.vertices = nv;
+    a.faces = nf;
+    return a;
+  }
+  auto token = [&]() {
+    while (p < head.size() && std::isspace(static_cast<unsigned char>(head[p]))) ++p;
+    if (p < head.size() && head[p] == '#')
+      headerFail(path, "OFF header: '#' comments before the counts are not supported (remove them)");
     const size_t b = p;
     while (p < head.size() && !std::isspace(static_cast<unsigned char>(head[p]))) ++p;
     return head.substr(b, p - b);
   };
-  const std::string magic = token();
-  const size_t off = magic.find("OFF");
-  if (off == std::string::npos) headerFail(path, "OFF header: the file does not start with OFF");
-  if (magic.find('n') != std::string::npos && magic.find('n') < off) token();  // nOFF: the dimension
-  Announced a;
-  if (p < head.size()) {
-    const size_t save = p;
-    if (token() == "BINARY") {
-      // Binary counts follow the header line: accept either byte order's
-      // reading, since OpenMesh decides it, and bound the smaller one.
-      while (p < head.size() && head[p] != '\n') ++p;
-      ++p;
-      if (p + 12 > head.size()) headerFail(path, "OFF header: binary counts are missing");
-      long long nv = LLONG_MAX, nf = LLONG_MAX;
-      for (bool swap : {false, true}) {
-        uint32_t c[2];
-        std::memcpy(c, head.data() + p, 8);
-        if (swap)
-          for (auto& x : c) x = __builtin_bswap32(x);
-        nv = std::min<long long>(nv, c[0]);
-        nf = std::min<long long>(nf, c[1]);
-      }
-      const long long body = fileSize - static_cast<long long>(p + 12);
-      checkFits(path, "OFF vertices", nv, 12, body);
-      checkFits(path, "OFF faces", nf, 4, body - nv * 12);
-      a.vertices = nv;
-      a.faces = nf;
-      return a;
-    }
-    p = save;
-  }
+  if (magic.find('n') < off) token();  // nOFF: the dimension comes first
   a.vertices = parseCount(token(), path, "OFF vertex count");
   a.faces = parseCount(token(), path, "OFF face count");
   token();  // the edge count, which nothing uses
