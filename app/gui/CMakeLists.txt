@@ -15,6 +15,7 @@ add_library(facetransfer_gui STATIC
   main_window.cpp
   mesh_view.cpp
   project.cpp
+  project_file.cpp
   timeline_widget.cpp
   ${CMAKE_SOURCE_DIR}/resources/resources.qrc
 )

@@ -1,5 +1,7 @@
 #include "project.h"
 
+#include "project_file.h"
+
 #include "facetransfer/error.h"
 #include "facetransfer/io.h"
 
@@ -269,47 +271,25 @@ std::string Project::toJson(const QString& relativeTo) const {
                    {"eyelid_correction", s.eyelidCorrection},
                    {"smooth_depth", s.smoothDepth}};
   j["timeline"] = json::parse(ft::timelineToJson(timeline_));
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 void Project::fromJson(const std::string& text, const QString& file, const QString& baseDir) {
   const std::string f = file.toStdString();
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const std::exception& e) {
-    throw ft::InputError(f, std::string("not valid JSON: ") + e.what());
-  }
-  if (!j.is_object() || j.value("format", "") != kFormat)
-    throw ft::InputError(f, std::string("not a ") + kFormat + " file");
+  // Parsed in full before anything is cleared: a broken file leaves the document as it was.
+  const ProjectFile pf = parseProjectFile(text, f);
   try {
     clear();
-    const auto& jb = j.at("base");
-    const QString basePath = resolve(baseDir, jb.value("mesh", ""));
-    const QString shapes = resolve(baseDir, jb.value("shapes", ""));
-    if (!basePath.isEmpty()) loadBase(basePath, shapes);
-    const auto& jt = j.at("target");
-    const QString targetPath = resolve(baseDir, jt.value("mesh", ""));
+    const QString basePath = resolve(baseDir, pf.baseMesh);
+    if (!basePath.isEmpty()) loadBase(basePath, resolve(baseDir, pf.baseShapes));
+    const QString targetPath = resolve(baseDir, pf.targetMesh);
     if (!targetPath.isEmpty()) loadTarget(targetPath);
-    if (base_ && jb.contains("landmarks"))
-      setPoints(Model::Base, toPoints(ft::parseLandmarks(jb["landmarks"].dump(), f, base_->neutral)));
-    if (target_ && jt.contains("landmarks"))
-      setPoints(Model::Target, toPoints(ft::parseLandmarks(jt["landmarks"].dump(), f, *target_)));
-    if (j.contains("settings")) {
-      const auto& js = j["settings"];
-      ft::Settings s;
-      s.method = ft::methodFromString(js.value("method", "vertex"));
-      s.cluster.radius = js.value("radius", s.cluster.radius);
-      s.cluster.a = js.value("a", s.cluster.a);
-      s.cluster.b = js.value("b", s.cluster.b);
-      s.cluster.p = js.value("p", s.cluster.p);
-      s.match = ft::matchModeFromString(js.value("match", std::string(ft::toString(s.match))));
-      s.geodesic = ft::geodesicAlgorithmFromString(js.value("geodesic", std::string(ft::toString(s.geodesic))));
-      s.eyelidCorrection = js.value("eyelid_correction", true);
-      s.smoothDepth = js.value("smooth_depth", 0);
-      setSettings(s);
-    }
-    if (j.contains("timeline")) setTimeline(ft::parseTimeline(j["timeline"].dump(), f));
+    if (base_ && !pf.baseLandmarks.empty())
+      setPoints(Model::Base, toPoints(ft::parseLandmarks(pf.baseLandmarks, f, base_->neutral)));
+    if (target_ && !pf.targetLandmarks.empty())
+      setPoints(Model::Target, toPoints(ft::parseLandmarks(pf.targetLandmarks, f, *target_)));
+    if (pf.settings) setSettings(*pf.settings);
+    if (pf.timeline) setTimeline(*pf.timeline);
   } catch (const ft::InputError&) {
     throw;
   } catch (const std::exception& e) {
