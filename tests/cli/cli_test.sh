@@ -27,6 +27,33 @@ check bad-method 2 "" -- "$ft" transfer "${B[@]}" "${T[@]}" --method magic --out
 check missing-file 1 "nope.obj: file not found" -- "$ft" info "$tmp/nope.obj"
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n' > "$tmp/bad.obj"
 check bad-index 1 "bad.obj: line 4: face 1 references vertex 7 of 3" -- "$ft" info "$tmp/bad.obj"
+# Hostile files from tests/data/bad: exit 1 and exactly one line naming the file.
+bad=$repo/tests/data/bad
+one_line() {  # one_line NAME PATTERN -- command...
+  local name=$1 pat=$2; shift 3
+  "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
+  if [ "$got" = 1 ] && [ "$(wc -l < "$tmp/err")" = 1 ] && grep -qF -- "$pat" "$tmp/err"; then
+    echo "ok   $name"; passes=$((passes+1))
+  else
+    echo "FAIL $name: exit $got, wanted 1 and one line with '$pat'"; cat "$tmp/err"; fails=$((fails+1))
+  fi
+}
+one_line bad-ply-count "huge_vertex_count.ply: PLY element 'vertex': count 999999999999" -- "$ft" info "$bad/huge_vertex_count.ply"
+one_line bad-glb-chunk "glb_bin_chunk_longer_than_file.glb: GLB: BIN chunk length" -- "$ft" info "$bad/glb_bin_chunk_longer_than_file.glb"
+one_line bad-gltf-count "gltf_accessor_count_beyond_buffer.gltf: accessor 0:" -- "$ft" info "$bad/gltf_accessor_count_beyond_buffer.gltf"
+one_line bad-landmarks "landmarks_int_overflow.json: landmark 1 (outer_right_eyebrow) vertex 4294967301 is out of range" -- \
+  "$ft" regions --mesh "$demo/target_coarse/neutral.obj" --landmarks "$bad/landmarks_int_overflow.json" --out "$tmp/r.json"
+one_line bad-timeline "timeline_huge_end.json: clip 1 (jawOpen): times must be within" -- \
+  "$ft" -q sequence "${B[@]}" "${T[@]}" --timeline "$bad/timeline_huge_end.json" --glb "$tmp/never.glb"
+odd=$(printf '%s/caf\351_\377.obj' "$tmp")
+cp "$bad/face_index_out_of_range.obj" "$odd"
+one_line non-utf8-name "$odd: line 4: face 1 references vertex 7 of 3" -- "$ft" info "$odd"
+# A pose named by a non-UTF-8 file name still exports to glTF (UTF-8 only).
+mkdir -p "$tmp/odd_shapes"
+cp "$demo/base/shapes/jawOpen.obj" "$(printf '%s/odd_shapes/jaw\351.obj' "$tmp")"
+check non-utf8-pose 0 "" -- "$ft" -q transfer --base "$demo/base/neutral.obj" --base-shapes "$tmp/odd_shapes" \
+  --base-landmarks "$demo/base/landmarks.json" "${T[@]}" --glb "$tmp/odd.glb"
+check non-utf8-pose-info 0 "morph_targets: 1" -- "$ft" info "$tmp/odd.glb"
 check unknown-pose 1 "has no pose 'smirk'" -- "$ft" transfer "${B[@]}" "${T[@]}" --poses smirk --out-dir "$tmp/p"
 check transfer 0 "" -- "$ft" -q transfer "${B[@]}" "${T[@]}" --poses jawOpen,eyeBlink_L --out-dir "$tmp/p"
 n=$(grep -c '^v ' "$tmp/p/jawOpen.obj"); want=$(grep -c '^v ' "$demo/target/neutral.obj")
