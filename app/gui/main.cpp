@@ -1,10 +1,11 @@
-// FaceTransfer desktop app. Usage: FaceTransfer [project.ftproj]
+// FaceTransfer desktop app.
+// Usage: FaceTransfer [--autosave-interval-ms N] [--recover] [project.ftproj]
 #include "main_window.h"
 
 #include <QApplication>
 #include <QSurfaceFormat>
-#include <QTimer>
 #include <QVTKOpenGLNativeWidget.h>
+#include <cstdio>
 
 int main(int argc, char** argv) {
   // Must precede QApplication, or VTK gets a context it cannot use.
@@ -12,10 +13,13 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setOrganizationName(QStringLiteral("FaceTransfer"));
   QApplication::setApplicationName(QStringLiteral("FaceTransfer"));
+  const ftgui::StartupOptions options = ftgui::parseStartupOptions(QApplication::arguments());
+  if (!options.error.isEmpty()) {
+    std::fprintf(stderr, "FaceTransfer: %s\n", qPrintable(options.error));
+    return 2;
+  }
   ftgui::MainWindow w;
   w.show();
-  const QStringList args = QApplication::arguments();
-  if (args.size() > 1) w.openProject(args[1]);
-  QTimer::singleShot(0, &w, [&w] { w.checkForRecovery(); });
+  w.start(options);
   return app.exec();
 }

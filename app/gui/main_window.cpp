@@ -15,6 +15,7 @@
 #include <QCheckBox>
 #include <QCloseEvent>
 #include <QComboBox>
+#include <QCommandLineParser>
 #include <QDateTime>
 #include <QDir>
 #include <QDockWidget>
@@ -957,10 +958,50 @@ void MainWindow::tick() {
 
 // === Autosave
 
+StartupOptions parseStartupOptions(const QStringList& arguments) {
+  StartupOptions o;
+  QCommandLineParser p;
+  p.setApplicationDescription(QObject::tr("FaceTransfer: carry facial expressions from a base face to any face mesh."));
+  const QCommandLineOption interval(QStringLiteral("autosave-interval-ms"),
+                                    QObject::tr("Autosave every N ms while modified (default 30000)."),
+                                    QStringLiteral("N"));
+  const QCommandLineOption recover(QStringLiteral("recover"),
+                                   QObject::tr("Recover a newer autosave of the project without asking."));
+  p.addOption(interval);
+  p.addOption(recover);
+  p.addPositionalArgument(QStringLiteral("project"), QObject::tr("A .ftproj project to open."), QStringLiteral("[project]"));
+  if (!p.parse(arguments)) {
+    o.error = p.errorText();
+    return o;
+  }
+  if (p.isSet(interval)) {
+    bool ok = false;
+    o.autosaveIntervalMs = p.value(interval).toInt(&ok);
+    if (!ok || o.autosaveIntervalMs < 10) o.error = QObject::tr("--autosave-interval-ms needs a number of at least 10");
+  }
+  o.recover = p.isSet(recover);
+  const QStringList pos = p.positionalArguments();
+  if (pos.size() > 1) o.error = QObject::tr("give at most one project file");
+  if (!pos.isEmpty()) o.project = pos[0];
+  return o;
+}
+
+void MainWindow::start(const StartupOptions& o) {
+  setAutosaveInterval(o.autosaveIntervalMs);
+  recoverWithoutAsking_ = o.recover;
+  if (!o.project.isEmpty()) openProject(o.project);
+  QTimer::singleShot(0, this, [this] { checkForRecovery(); });
+}
+
 QString MainWindow::autosavePath() const {
   if (!project_.projectFile().isEmpty()) return project_.projectFile() + QStringLiteral(".autosave");
   const QString dir = QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation);
   return QDir(dir).filePath(QStringLiteral("untitled.ftproj.autosave"));
+}
+
+void MainWindow::setAutosaveInterval(int ms) {
+  autosaveTimer_.setInterval(ms);
+  autosaveDebounce_.setInterval(std::min(ms, 3000));
 }
 
 bool MainWindow::autosaveNow() {
@@ -970,7 +1011,7 @@ bool MainWindow::autosaveNow() {
   try {
     nlohmann::json j = nlohmann::json::parse(project_.toJson(QFileInfo(path).absolutePath()));
     j["autosave_of"] = project_.projectFile().toStdString();
-    const std::string text = j.dump(2) + "\n";
+    const std::string text = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
     ft::writeFileAtomic(path.toStdString(), [&](std::ostream& os) { os << text; });
   } catch (const std::exception& e) {
     statusBar()->showMessage(tr("Autosave failed: %1").arg(QString::fromStdString(e.what())), 6000);
@@ -1005,7 +1046,7 @@ void MainWindow::checkForRecovery() {
   if (!QFileInfo::exists(a)) return;
   const QString p = project_.projectFile();
   if (!p.isEmpty() && QFileInfo(p).lastModified() >= QFileInfo(a).lastModified()) return;
-  if (prompts_ && QMessageBox::question(this, tr("Recover unsaved work?"),
+  if (prompts_ && !recoverWithoutAsking_ && QMessageBox::question(this, tr("Recover unsaved work?"),
                                         tr("An autosave newer than the project was found:\n%1\nRecover it?").arg(a)) !=
                       QMessageBox::Yes)
     return;

@@ -28,6 +28,16 @@ namespace ftgui {
 class LandmarkPanel;
 class TimelineWidget;
 
+/// The FaceTransfer command line: `FaceTransfer [--autosave-interval-ms N]
+/// [--recover] [project.ftproj]`. The tests start the app through the same.
+struct StartupOptions {
+  QString project;
+  int autosaveIntervalMs = 30000;  ///< periodic autosave; edits autosave after min(3 s, this)
+  bool recover = false;            ///< take a newer autosave without asking
+  QString error;                   ///< non-empty when the arguments are wrong
+};
+StartupOptions parseStartupOptions(const QStringList& arguments);
+
 struct SetupResult {
   std::shared_ptr<const ft::TransferSetup> setup;
   std::vector<ft::Points> poses;
@@ -78,7 +88,12 @@ public:
   /// Both views side by side as one image (vtkWindowToImageFilter).
   QImage renderViews();
 
+  /// Applies the command line: autosave interval, project, then (from the
+  /// event loop) the recovery check.
+  void start(const StartupOptions& options);
+
   // === Autosave and recovery
+  void setAutosaveInterval(int ms);
   QString autosavePath() const;
   bool autosaveNow();
   /// Loads an autosave; the project keeps its file name and stays modified.
@@ -152,6 +167,7 @@ private:
   int pose_ = -1;
   double poseWeightValue_ = 1;
   bool prompts_ = true;
+  bool recoverWithoutAsking_ = false;
   bool syncing_ = false;
   bool updatingInspector_ = false;
 

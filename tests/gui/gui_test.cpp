@@ -12,12 +12,17 @@
 #include "facetransfer/gltf_io.h"
 #include "facetransfer/landmarks.h"
 
+#include <QElapsedTimer>
+#include <QProcess>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
+#include <QTimer>
 #include <QVTKOpenGLNativeWidget.h>
 #include <QtTest>
 #include <vtkCamera.h>
 #include <vtkRenderer.h>
+
+#include <cstdio>
 
 using namespace ftgui;
 
@@ -35,6 +40,7 @@ private slots:
   void exportGlbAndObjSequence();
   void projectRoundTrip();
   void autosaveRecovery();
+  void autosaveSurvivesKill9();
   void sideBySideImage();
   void cleanupTestCase();
 
@@ -266,6 +272,75 @@ void GuiTest::autosaveRecovery() {
   pr->undoStack()->undo();
 }
 
+// The edits the child process makes before it is killed (see autosaveChild).
+namespace killtest {
+constexpr int kPoint = 5, kVertexOffset = 7;  // target point 5 moves to its vertex + 7
+const char* const kPose = "jawOpen";
+constexpr double kStart = 3.5, kEnd = 4.25;
+}  // namespace killtest
+
+void GuiTest::autosaveSurvivesKill9() {
+  // A copy of the demo project in a fresh folder (saved there, so its paths
+  // point back at data/), an app process that edits it and is killed with
+  // SIGKILL after its autosave, and a restart with --recover.
+  QTemporaryDir dir;
+  QVERIFY(dir.isValid());
+  const QString proj = dir.filePath("demo.ftproj");
+  PointArray before;
+  size_t clipsBefore = 0;
+  {
+    MainWindow copy;
+    copy.setPromptsEnabled(false);
+    QVERIFY(copy.openProject(QStringLiteral(FT_SOURCE_DIR "/data/demo.ftproj")));
+    QVERIFY(copy.saveProject(proj));
+    before = copy.project()->points(Model::Target);
+    clipsBefore = copy.project()->timeline().clips.size();
+  }
+  QVERIFY(!QFileInfo::exists(proj + ".autosave"));
+
+  QProcess child;
+  child.setProcessChannelMode(QProcess::ForwardedErrorChannel);
+  child.start(QCoreApplication::applicationFilePath(), {"--autosave-child", "--autosave-interval-ms", "50", proj});
+  QVERIFY(child.waitForStarted());
+  QByteArray out;
+  QElapsedTimer clock;
+  clock.start();
+  while (!out.contains("autosaved\n") && clock.elapsed() < 60000 && child.state() == QProcess::Running)
+    if (child.waitForReadyRead(1000)) out += child.readAllStandardOutput();
+  QVERIFY2(out.contains("autosaved\n"), out.constData());
+  // The child keeps editing and autosaving every few ms: the kill lands at
+  // any moment, often inside a write.
+  QTest::qWait(300);
+  child.kill();  // SIGKILL
+  QVERIFY(child.waitForFinished(10000));
+  QCOMPARE(child.exitStatus(), QProcess::CrashExit);
+  QVERIFY(QFileInfo::exists(proj + ".autosave"));
+
+  MainWindow again;
+  again.setPromptsEnabled(false);
+  again.start(parseStartupOptions({"FaceTransfer", "--recover", proj}));
+  const Project& pr = *again.project();
+  QTRY_VERIFY_WITH_TIMEOUT(pr.isModified(), 10000);  // recovered work is unsaved work
+  PointArray expected = before;
+  expected[killtest::kPoint] = before[killtest::kPoint] + killtest::kVertexOffset;
+  QCOMPARE(pr.points(Model::Target), expected);
+  QCOMPARE(pr.timeline().clips.size(), clipsBefore + 1);
+  const ft::Clip& c = pr.timeline().clips.back();
+  QCOMPARE(QString::fromStdString(c.pose), QString(killtest::kPose));
+  QCOMPARE(c.start, killtest::kStart);
+  QCOMPARE(c.end, killtest::kEnd);
+  // The weight flips between two values while the child autosaves: either is
+  // a state the user had, anything else would be a torn save.
+  QVERIFY2(c.weight == 0.5 || c.weight == 0.75, qPrintable(QString::number(c.weight)));
+  QCOMPARE(pr.projectFile(), QFileInfo(proj).absoluteFilePath());
+  // Whatever the killed process left behind neither stops the next autosave
+  // nor stays: that write clears the dead writer's temporary.
+  QVERIFY(again.autosaveNow());
+  QCOMPARE(QDir(dir.path()).entryList({"*.tmp-*"}, QDir::Files | QDir::Hidden), QStringList());
+  QVERIFY(again.saveProject(proj));
+  QVERIFY(!QFileInfo::exists(proj + ".autosave"));
+}
+
 void GuiTest::sideBySideImage() {
   // Neutral pose, front view, regions and landmarks on: compare to the baseline.
   w_->selectPose(-1);
@@ -305,12 +380,51 @@ void GuiTest::cleanupTestCase() {
   w_ = nullptr;
 }
 
+// `ft_gui_tests --autosave-child [app options] PROJECT`: the app as
+// FaceTransfer starts it, then the edits of autosaveSurvivesKill9 through the
+// undo stack; prints "autosaved" once the autosave holds them, then goes on
+// editing and autosaving until it is killed.
+int autosaveChild(const QStringList& args) {
+  const StartupOptions o = parseStartupOptions(QStringList{"FaceTransfer"} + args.mid(2));
+  if (!o.error.isEmpty()) return 2;
+  MainWindow w;
+  w.setPromptsEnabled(false);
+  w.show();
+  w.start(o);
+  Project* pr = w.project();
+  if (!pr->target()) return 3;
+  const int vertex = pr->points(Model::Target)[killtest::kPoint] + killtest::kVertexOffset;
+  pr->undoStack()->push(new SetPointCommand(pr, Model::Target, killtest::kPoint, vertex));
+  w.addClip(QString(killtest::kPose), killtest::kStart, killtest::kEnd);
+  auto setWeight = [pr](double weight) {
+    ft::Timeline t = pr->timeline();
+    t.clips.back().weight = weight;
+    pr->undoStack()->push(new TimelineCommand(pr, pr->timeline(), t, QStringLiteral("weight")));
+  };
+  setWeight(0.5);
+  // Wait for the app's own timer-driven autosave, not a call from here.
+  const QString autosave = w.autosavePath();
+  if (!QTest::qWaitFor([&] { return QFileInfo::exists(autosave); }, 30000)) return 4;
+  std::fputs("autosaved\n", stdout);
+  std::fflush(stdout);
+  QTimer churn;
+  churn.setInterval(5);
+  bool flip = false;
+  QObject::connect(&churn, &QTimer::timeout, [&] {
+    setWeight((flip = !flip) ? 0.75 : 0.5);
+    w.autosaveNow();
+  });
+  churn.start();
+  return QApplication::exec();
+}
+
 int main(int argc, char** argv) {
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QStandardPaths::setTestModeEnabled(true);  // keep per-user autosave and recent files out of $HOME
   QApplication app(argc, argv);
   QApplication::setOrganizationName(QStringLiteral("FaceTransferTest"));
   QApplication::setApplicationName(QStringLiteral("FaceTransferTest"));
+  if (argc > 1 && QByteArray(argv[1]) == "--autosave-child") return autosaveChild(QApplication::arguments());
   GuiTest t;
   return QTest::qExec(&t, argc, argv);
 }
