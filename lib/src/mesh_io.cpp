@@ -62,8 +62,9 @@ std::string readHead(const std::string& path, size_t limit) {
 
 // OpenMesh 9's PLY header parser crashes (SEGV) on a property line before
 // any element, and loops forever on other malformed headers ("end_header"
-// inside a line, a property without a name), all found by fuzz_openmesh: so
-// a header passes only if every line is well formed.
+// inside a line, a property without a name, a version other than 1.0, bytes
+// outside ASCII), all found by fuzz_openmesh: so a header passes only if
+// every line is well formed.
 Announced checkPlyHeader(const std::string& path, long long fileSize) {
   const std::string head = readHead(path, 1 << 16);
   bool ascii = true, ended = false;
@@ -90,6 +91,11 @@ Announced checkPlyHeader(const std::string& path, long long fileSize) {
     std::vector<std::string> t;
     for (std::string x; w >> x;) t.push_back(x);
     const std::string key = t.empty() ? std::string() : t[0];
+    const bool printable = std::all_of(t.begin(), t.end(), [](const std::string& x) {
+      return std::all_of(x.begin(), x.end(), [](char c) { return c > ' ' && c < 127; });
+    });
+    if (!printable && key != "comment" && key != "obj_info")
+      headerFail(path, at + "not a PLY header line: it holds binary bytes");
     if (lineNo == 1) {
       if (key != "ply" || t.size() != 1) headerFail(path, at + "a PLY file starts with a line 'ply'");
     } else if (key == "end_header" && t.size() == 1) {
@@ -97,6 +103,7 @@ Announced checkPlyHeader(const std::string& path, long long fileSize) {
     } else if (key == "format" && t.size() == 3) {
       if (t[1] != "ascii" && t[1] != "binary_little_endian" && t[1] != "binary_big_endian")
         headerFail(path, at + "unknown format '" + t[1] + "'");
+      if (t[2] != "1.0") headerFail(path, at + "PLY version '" + t[2] + "' (only 1.0 exists)");
       ascii = t[1] == "ascii";
     } else if (key == "comment" || key == "obj_info") {
     } else if (key == "element" && t.size() == 3) {
@@ -111,9 +118,7 @@ Announced checkPlyHeader(const std::string& path, long long fileSize) {
       scalarSize(t[3]);
       elements.back().minBytes += ascii ? 2 : countSize;
     } else {
-      const bool printable = std::all_of(key.begin(), key.end(), [](char c) { return c > ' ' && c < 127; });
-      headerFail(path, at + "not a PLY header line: '" +
-                           (key.empty() ? std::string("(empty)") : printable ? key : std::string("(binary bytes)")) +
+      headerFail(path, at + "not a PLY header line: '" + (key.empty() ? std::string("(empty)") : key) +
                            (t.size() > 1 ? " ..." : "") + "'");
     }
   }

@@ -53,6 +53,10 @@ write('property_first.ply', 'ply\nformat ascii 1.0\nproperty float x\n' + ply_he
 # Found by fuzz_openmesh: OpenMesh 9 looped forever on a property without a name.
 write('property_without_name.ply', ply_head.replace('property float y\n', 'property float \n') % ('3', '1')
       + tri + '3 0 1 2\n')
+# Found by fuzz_openmesh: OpenMesh 9 looped forever on a mangled version and
+# a property name with bytes outside ASCII.
+write('bad_version_binary_name.ply', b'ply\nformat ascii \x8d.0\nelement vertex 3\nproperty float v\xf2\x8f\n'
+      b'end_header\n' + tri.encode())
 write('no_header_end.ply', 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n')
 write('garbage.ply', b'ply\n' + garbage)
 write('empty.off', b'')
