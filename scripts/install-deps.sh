@@ -4,7 +4,8 @@
 set -euo pipefail
 pkgs=(cmake g++ ninja-build pkg-config libvtk9-dev libvtk9-qt-dev qtbase5-dev libqt5svg5-dev
       libopenmesh-dev libcgal-dev libnanoflann-dev libgtest-dev libtinygltf-dev nlohmann-json3-dev
-      libeigen3-dev libcli11-dev xvfb xauth libgl1-mesa-dri imagemagick)
+      libeigen3-dev libcli11-dev xvfb xauth libgl1-mesa-dri imagemagick
+      clang libclang-rt-14-dev)  # clang + its runtime libraries: libFuzzer, ASan, UBSan (fuzz/)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
