@@ -10,11 +10,13 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <climits>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 namespace ft {
@@ -60,6 +62,77 @@ std::string readHead(const std::string& path, size_t limit) {
   return head;
 }
 
+struct PlyProperty {
+  bool list = false;
+  std::string countType, type, name;
+};
+
+struct PlyElement {
+  std::string name;
+  long long count = 0, minBytes = 0;
+  std::vector<PlyProperty> props;
+};
+
+// OpenMesh 9's ASCII PLY reader never checks its stream: a token its
+// extraction cannot take (a negative index for an unsigned list, a word for a
+// number) makes it loop forever (fuzz_openmesh). So every token of the body
+// is checked against its property first, and face indices against the
+// vertex count.
+void checkPlyAsciiBody(const std::string& path, size_t bodyStart, const std::vector<PlyElement>& elements,
+                       long long vertices) {
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(bodyStart));
+  std::string body((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  size_t p = 0;
+  std::string where;
+  auto next = [&]() -> std::string {
+    while (p < body.size() && std::isspace(static_cast<unsigned char>(body[p]))) ++p;
+    if (p >= body.size()) headerFail(path, "the file ends inside " + where);
+    const size_t b = p;
+    while (p < body.size() && !std::isspace(static_cast<unsigned char>(body[p]))) ++p;
+    return body.substr(b, p - b);
+  };
+  auto isFloat = [](const std::string& t) { return t == "float" || t == "float32" || t == "double" || t == "float64"; };
+  // The value of an integer token, or fail; floats only need to be finite numbers.
+  auto value = [&](const std::string& tok, const std::string& type) -> long long {
+    const char* b = tok.c_str();
+    char* e = nullptr;
+    if (isFloat(type)) {
+      const double d = std::strtod(b, &e);
+      if (*e != '\0' || tok.find_first_not_of("0123456789+-.eE") != std::string::npos || !std::isfinite(d))
+        headerFail(path, where + ": '" + tok.substr(0, 20) + "' is not a finite number");
+      return 0;
+    }
+    errno = 0;
+    const long long v = std::strtoll(b, &e, 10);
+    const bool isUnsigned = type[0] == 'u';
+    const int bits = type.find('8') != std::string::npos || type == "char" || type == "uchar" ? 8
+                     : type.find("16") != std::string::npos || type == "short" || type == "ushort" ? 16 : 32;
+    const long long lo = isUnsigned ? 0 : -(1ll << (bits - 1)), hi = isUnsigned ? (1ll << bits) - 1 : (1ll << (bits - 1)) - 1;
+    if (*e != '\0' || errno == ERANGE || tok.find_first_not_of("0123456789+-") != std::string::npos || v < lo || v > hi)
+      headerFail(path, where + ": '" + tok.substr(0, 20) + "' is not a " + type);
+    return v;
+  };
+  for (const auto& el : elements)
+    for (long long i = 0; i < el.count; ++i)
+      for (const auto& pr : el.props) {
+        where = "PLY element '" + el.name + "' " + std::to_string(i) + ", property '" + pr.name + "'";
+        if (!pr.list) {
+          value(next(), pr.type);
+          continue;
+        }
+        const long long n = value(next(), pr.countType);
+        if (n < 0) headerFail(path, where + ": negative list length");
+        const bool indices = el.name == "face" && (pr.name == "vertex_indices" || pr.name == "vertex_index");
+        for (long long k = 0; k < n; ++k) {
+          const long long v = value(next(), pr.type);
+          if (indices && !isFloat(pr.type) && (v < 0 || v >= vertices))
+            headerFail(path, where + ": vertex index " + std::to_string(v) + " is out of range (" +
+                                 std::to_string(vertices) + " vertices)");
+        }
+      }
+}
+
 // OpenMesh 9's PLY header parser crashes (SEGV) on a property line before
 // any element, and loops forever on other malformed headers ("end_header"
 // inside a line, a property without a name, a version other than 1.0, bytes
@@ -68,11 +141,7 @@ std::string readHead(const std::string& path, size_t limit) {
 Announced checkPlyHeader(const std::string& path, long long fileSize) {
   const std::string head = readHead(path, 1 << 16);
   bool ascii = true, ended = false;
-  struct Element {
-    std::string name;
-    long long count = 0, minBytes = 0;
-  };
-  std::vector<Element> elements;
+  std::vector<PlyElement> elements;
   size_t lineNo = 0, pos = 0;
   std::string at;
   auto scalarSize = [&](const std::string& t) -> long long {
@@ -107,16 +176,18 @@ Announced checkPlyHeader(const std::string& path, long long fileSize) {
       ascii = t[1] == "ascii";
     } else if (key == "comment" || key == "obj_info") {
     } else if (key == "element" && t.size() == 3) {
-      elements.push_back({t[1], parseCount(t[2], path, "PLY element '" + t[1] + "'"), 0});
+      elements.push_back({t[1], parseCount(t[2], path, "PLY element '" + t[1] + "'"), 0, {}});
     } else if (key == "property" && elements.empty()) {
       headerFail(path, at + "a property before any element");
     } else if (key == "property" && t.size() == 3 && t[1] != "list") {
       const long long size = scalarSize(t[1]);
       elements.back().minBytes += ascii ? 2 : size;
+      elements.back().props.push_back({false, "", t[1], t[2]});
     } else if (key == "property" && t.size() == 5 && t[1] == "list") {
       const long long countSize = scalarSize(t[2]);
       scalarSize(t[3]);
       elements.back().minBytes += ascii ? 2 : countSize;
+      elements.back().props.push_back({true, t[2], t[3], t[4]});
     } else {
       headerFail(path, at + "not a PLY header line: '" + (key.empty() ? std::string("(empty)") : key) +
                            (t.size() > 1 ? " ..." : "") + "'");
@@ -130,7 +201,59 @@ Announced checkPlyHeader(const std::string& path, long long fileSize) {
     if (e.name == "vertex") a.vertices = e.count;
     if (e.name == "face") a.faces = e.count;
   }
+  if (ascii) checkPlyAsciiBody(path, pos, elements, a.vertices);
   return a;
+}
+
+// The OFF body line by line, for the same reason as checkPlyAsciiBody: a
+// vertex line holds only finite numbers, a face line "n i1 .. in [colour]"
+// with indices in range. Blank lines are skipped, '#' comments refused.
+void checkOffAsciiBody(const std::string& path, size_t bodyStart, const Announced& a) {
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(bodyStart));
+  std::string line;
+  long long lineNo = 0;
+  auto nextLine = [&](const std::string& what) {
+    for (;;) {
+      if (!std::getline(in, line)) headerFail(path, "the file ends before " + what);
+      ++lineNo;
+      if (line.find('#') != std::string::npos)
+        headerFail(path, what + ": '#' comments are not supported by the OFF reader");
+      if (line.find_first_not_of(" \t\r") != std::string::npos) return;
+    }
+  };
+  auto number = [&](const std::string& tok, const std::string& what) {
+    char* e = nullptr;
+    const double d = std::strtod(tok.c_str(), &e);
+    if (*e != '\0' || tok.find_first_not_of("0123456789+-.eE") != std::string::npos || !std::isfinite(d))
+      headerFail(path, what + ": '" + tok.substr(0, 20) + "' is not a finite number");
+    return d;
+  };
+  for (long long v = 0; v < a.vertices; ++v) {
+    const std::string what = "OFF vertex " + std::to_string(v);
+    nextLine(what);
+    std::istringstream w(line);
+    int n = 0;
+    for (std::string tok; w >> tok; ++n) number(tok, what);
+    if (n < 3) headerFail(path, what + ": needs at least three coordinates");
+  }
+  for (long long f = 0; f < a.faces; ++f) {
+    const std::string what = "OFF face " + std::to_string(f);
+    nextLine(what);
+    std::istringstream w(line);
+    std::vector<std::string> t;
+    for (std::string tok; w >> tok;) t.push_back(tok);
+    const double n = number(t[0], what);
+    if (n < 0 || n != std::floor(n) || n + 1 > static_cast<double>(t.size()))
+      headerFail(path, what + ": '" + t[0] + "' corners, but the line has " + std::to_string(t.size() - 1) + " numbers");
+    for (size_t k = 1; k <= static_cast<size_t>(n); ++k) {
+      const double idx = number(t[k], what);
+      if (idx < 0 || idx >= static_cast<double>(a.vertices) || idx != std::floor(idx))
+        headerFail(path, what + ": vertex index " + t[k].substr(0, 20) + " is out of range (" +
+                             std::to_string(a.vertices) + " vertices)");
+    }
+    for (size_t k = static_cast<size_t>(n) + 1; k < t.size(); ++k) number(t[k], what);  // a colour
+  }
 }
 
 // OpenMesh 9's OFF reader takes the magic word from the first few bytes and
@@ -188,6 +311,7 @@ Announced checkOffHeader(const std::string& path, long long fileSize) {
   const long long body = fileSize - static_cast<long long>(p);
   checkFits(path, "OFF vertices", a.vertices, 6, body);
   checkFits(path, "OFF faces", a.faces, 2, body - a.vertices * 6);
+  checkOffAsciiBody(path, p, a);
   return a;
 }
 

@@ -57,6 +57,9 @@ write('property_without_name.ply', ply_head.replace('property float y\n', 'prope
 # a property name with bytes outside ASCII.
 write('bad_version_binary_name.ply', b'ply\nformat ascii \x8d.0\nelement vertex 3\nproperty float v\xf2\x8f\n'
       b'end_header\n' + tri.encode())
+# Found by fuzz_openmesh: OpenMesh 9 looped forever on a negative index.
+write('negative_index.ply', ply_head % ('3', '1') + tri + '3 1 0  -1 0\n')
+write('word_for_number.ply', ply_head % ('3', '1') + '0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n')
 write('no_header_end.ply', 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n')
 write('garbage.ply', b'ply\n' + garbage)
 write('empty.off', b'')
@@ -68,6 +71,8 @@ write('counts_on_magic_line.off', 'OFF 3 1 0\n' + tri + '3 0 1 2\n')
 # Found by fuzz_openmesh: OpenMesh read the counts from the second line and
 # reserved for 90 billion vertices.
 write('magic_with_garbage.off', b'OFF' + b'\xff' * 8 + b'0  00 0\n 000000000090000000000end_header0T0000p0ob\n')
+write('negative_index.off', 'OFF\n3 1 0\n' + tri + '3 0 -1 2\n')
+write('word_for_number.off', 'OFF\n3 1 0\n0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n')
 write('empty.stl', b'')
 write('garbage.stl', garbage)
 write('binary_count_too_big.stl', b'x'.ljust(80, b' ') + struct.pack('<I', 0xFFFFFFF0) + struct.pack('<12f', *([0] * 12)) + b'\0\0')
