@@ -206,27 +206,36 @@ Announced checkPlyHeader(const std::string& path, long long fileSize) {
 }
 
 // The OFF body line by line, for the same reason as checkPlyAsciiBody: a
-// vertex line holds only finite numbers, a face line "n i1 .. in [colour]"
-// with indices in range. Blank lines are skipped, '#' comments refused.
+// vertex line holds 3 to 12 finite numbers within float range, a face line
+// "n i1 .. in [colour]" with n >= 3, indices in range and at most 4 colour
+// values. OpenMesh does not read line by line, so anything it could read
+// differently from this is refused: blank lines, '#' comments, a face of
+// fewer than 3 corners (fuzz_openmesh found it taking a colour for a corner
+// count and reserving gigabytes).
 void checkOffAsciiBody(const std::string& path, size_t bodyStart, const Announced& a) {
   std::ifstream in(path, std::ios::binary);
   in.seekg(static_cast<std::streamoff>(bodyStart));
   std::string line;
   long long lineNo = 0;
+  // The rest of the counts line.
+  if (std::getline(in, line) && line.find_first_not_of(" \t\r") != std::string::npos)
+    headerFail(path, "OFF header: the counts line holds more than three counts");
   auto nextLine = [&](const std::string& what) {
     for (;;) {
       if (!std::getline(in, line)) headerFail(path, "the file ends before " + what);
       ++lineNo;
       if (line.find('#') != std::string::npos)
         headerFail(path, what + ": '#' comments are not supported by the OFF reader");
-      if (line.find_first_not_of(" \t\r") != std::string::npos) return;
+      if (line.find_first_not_of(" \t\r") == std::string::npos)
+        headerFail(path, what + ": blank lines inside the OFF data are not supported");
+      return;
     }
   };
   auto number = [&](const std::string& tok, const std::string& what) {
     char* e = nullptr;
     const double d = std::strtod(tok.c_str(), &e);
-    if (*e != '\0' || tok.find_first_not_of("0123456789+-.eE") != std::string::npos || !std::isfinite(d))
-      headerFail(path, what + ": '" + tok.substr(0, 20) + "' is not a finite number");
+    if (*e != '\0' || tok.find_first_not_of("0123456789+-.eE") != std::string::npos || !(std::abs(d) < 3e38))
+      headerFail(path, what + ": '" + tok.substr(0, 20) + "' is not a finite number in float range");
     return d;
   };
   for (long long v = 0; v < a.vertices; ++v) {
@@ -235,7 +244,7 @@ void checkOffAsciiBody(const std::string& path, size_t bodyStart, const Announce
     std::istringstream w(line);
     int n = 0;
     for (std::string tok; w >> tok; ++n) number(tok, what);
-    if (n < 3) headerFail(path, what + ": needs at least three coordinates");
+    if (n < 3 || n > 12) headerFail(path, what + ": " + std::to_string(n) + " numbers (3 coordinates, then at most 9 more)");
   }
   for (long long f = 0; f < a.faces; ++f) {
     const std::string what = "OFF face " + std::to_string(f);
@@ -244,8 +253,9 @@ void checkOffAsciiBody(const std::string& path, size_t bodyStart, const Announce
     std::vector<std::string> t;
     for (std::string tok; w >> tok;) t.push_back(tok);
     const double n = number(t[0], what);
-    if (n < 0 || n != std::floor(n) || n + 1 > static_cast<double>(t.size()))
-      headerFail(path, what + ": '" + t[0] + "' corners, but the line has " + std::to_string(t.size() - 1) + " numbers");
+    if (n < 3 || n != std::floor(n) || n + 1 > static_cast<double>(t.size()) || t.size() > n + 5)
+      headerFail(path, what + ": '" + t[0] + "' corners (3 or more), then " + std::to_string(t.size() - 1) +
+                           " numbers (the corners and at most 4 colour values)");
     for (size_t k = 1; k <= static_cast<size_t>(n); ++k) {
       const double idx = number(t[k], what);
       if (idx < 0 || idx >= static_cast<double>(a.vertices) || idx != std::floor(idx))

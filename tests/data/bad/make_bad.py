@@ -73,6 +73,10 @@ write('counts_on_magic_line.off', 'OFF 3 1 0\n' + tri + '3 0 1 2\n')
 write('magic_with_garbage.off', b'OFF' + b'\xff' * 8 + b'0  00 0\n 000000000090000000000end_header0T0000p0ob\n')
 write('negative_index.off', 'OFF\n3 1 0\n' + tri + '3 0 -1 2\n')
 write('word_for_number.off', 'OFF\n3 1 0\n0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n')
+# Found by fuzz_openmesh: OpenMesh took a number after a 1-corner face for
+# the next face's corner count and reserved 2 GB.
+write('one_corner_face.off', 'OFF\n3 2 0\n' + tri + '1 1 0\n0 0 155555555555555555555\n')
+write('blank_line.off', 'OFF\n3 1 0\n0 0 0\n\n1 0 0\n0 1 0\n3 0 1 2\n')
 write('empty.stl', b'')
 write('garbage.stl', garbage)
 write('binary_count_too_big.stl', b'x'.ljust(80, b' ') + struct.pack('<I', 0xFFFFFFF0) + struct.pack('<12f', *([0] * 12)) + b'\0\0')
