@@ -479,7 +479,7 @@ TEST(GltfRead, TruncatedGlbIsInputErrorNamingTheFile) {
   const std::string empty = dir + "/empty.glb";
   spit(empty, "");
   expectInputError([&] { readGltfMesh(empty); }, empty, "empty");
-  expectInputError([&] { readGltfMesh(dir + "/missing.glb"); }, dir + "/missing.glb", "cannot open");
+  expectInputError([&] { readGltfMesh(dir + "/missing.glb"); }, dir + "/missing.glb", "file not found");  // as the OBJ and PLY readers say
 }
 
 TEST(GltfRead, AccessorOutOfRangeIsInputErrorNamingTheFile) {
