@@ -316,11 +316,25 @@ void GuiTest::autosaveSurvivesKill9() {
   QCOMPARE(child.exitStatus(), QProcess::CrashExit);
   QVERIFY(QFileInfo::exists(proj + ".autosave"));
 
+  // Prompts stay on: --recover must take the autosave without asking. A
+  // dialog that shows up anyway is closed after a while and fails the test.
   MainWindow again;
-  again.setPromptsEnabled(false);
+  bool asked = false;
+  QTimer watchdog;
+  watchdog.setInterval(200);
+  QObject::connect(&watchdog, &QTimer::timeout, [&] {
+    if (QWidget* d = QApplication::activeModalWidget()) {
+      asked = true;
+      d->close();
+    }
+  });
+  watchdog.start();
   again.start(parseStartupOptions({"FaceTransfer", "--recover", proj}));
   const Project& pr = *again.project();
   QTRY_VERIFY_WITH_TIMEOUT(pr.isModified(), 10000);  // recovered work is unsaved work
+  watchdog.stop();
+  QVERIFY2(!asked, "a dialog appeared although --recover was given");
+  again.setPromptsEnabled(false);
   PointArray expected = before;
   expected[killtest::kPoint] = before[killtest::kPoint] + killtest::kVertexOffset;
   QCOMPARE(pr.points(Model::Target), expected);
