@@ -8,7 +8,8 @@ pkgs=(cmake g++ ninja-build pkg-config libvtk9-dev libvtk9-qt-dev qtbase5-dev li
       libopenmesh-dev libcgal-dev libnanoflann-dev libgtest-dev libtinygltf-dev nlohmann-json3-dev
       libeigen3-dev libsuitesparse-dev libcli11-dev xvfb xauth libgl1-mesa-dri imagemagick
       help2man librsvg2-bin
-      dpkg-dev file lintian desktop-file-utils appstream shared-mime-info x11-utils)
+      dpkg-dev file lintian desktop-file-utils appstream shared-mime-info x11-utils
+      clang libclang-rt-14-dev)  # clang + its runtime libraries: libFuzzer, ASan, UBSan (fuzz/)
 # test.sh also wants the real clients the interop tests drive: Blender 3.4
 # (glTF, OBJ and point-cache import) and node/npm (the Khronos glTF-Validator).
 if [ "${1:-}" = "--test-tools" ]; then

@@ -1,11 +1,12 @@
-// FaceTransfer desktop app. Usage: FaceTransfer [project.ftproj]
+// FaceTransfer desktop app.
+// Usage: FaceTransfer [--autosave-interval-ms N] [--recover] [project.ftproj]
 #include "main_window.h"
 
 #include <QApplication>
 #include <QIcon>
 #include <QSurfaceFormat>
-#include <QTimer>
 #include <QVTKOpenGLNativeWidget.h>
+#include <cstdio>
 
 int main(int argc, char** argv) {
   // Must precede QApplication, or VTK gets a context it cannot use.
@@ -19,10 +20,13 @@ int main(int argc, char** argv) {
   // The installed theme icon when there is one, the compiled-in SVG otherwise.
   QApplication::setWindowIcon(QIcon::fromTheme(QStringLiteral(FACETRANSFER_APP_ID),
                                                QIcon(QStringLiteral(":/icons/facetransfer.svg"))));
+  const ftgui::StartupOptions options = ftgui::parseStartupOptions(QApplication::arguments());
+  if (!options.error.isEmpty()) {
+    std::fprintf(stderr, "FaceTransfer: %s\n", qPrintable(options.error));
+    return 2;
+  }
   ftgui::MainWindow w;
   w.show();
-  const QStringList args = QApplication::arguments();
-  if (args.size() > 1) w.openProject(args[1]);
-  QTimer::singleShot(0, &w, [&w] { w.checkForRecovery(); });
+  w.start(options);
   return app.exec();
 }

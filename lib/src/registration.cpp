@@ -109,12 +109,31 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   const Points& B = *bIn.positions;
   const Points& T = *tIn.positions;
   const auto& btris = *bIn.tris;
-  const auto& ttris = *tIn.tris;
   const size_t n = B.size(), m = T.size();
+  // The target as the fit should see it: copies at UV seams welded (a seam is
+  // no opening) and faces oriented alike (a flipped face is no fold). Copies
+  // then sit on no triangle and take their representative's result.
+  const std::vector<int> rep = coincidentRepresentatives(T);
+  std::vector<std::array<int, 3>> ttris = weldedAndOriented(*tIn.tris, rep);
+  {
+    // Which way is out decides the normal checks: take the base's, judged at
+    // the key points (a target exported inside out then works as well).
+    const Points bn = vertexNormals(B, *bIn.tris), tn = vertexNormals(T, ttris);
+    double agree = 0;
+    for (size_t k = 0; k < bIn.keyPoints.size(); ++k)
+      agree += bn[static_cast<size_t>(bIn.keyPoints[k])].dot(tn[static_cast<size_t>(rep[static_cast<size_t>(tIn.keyPoints[k])])]);
+    if (agree < 0)
+      for (auto& t : ttris) std::swap(t[1], t[2]);
+  }
   if (bIn.keyPoints.size() != tIn.keyPoints.size())
     throw InputError("", "registration needs the same key points on both models");
 
-  SurfaceIndex targetIndex(ttris, tIn.sides, m);
+  std::vector<signed char> targetSides = tIn.sides;
+  if (targetSides.size() == m)
+    for (size_t j = 0; j < m; ++j) targetSides[j] = tIn.sides[static_cast<size_t>(rep[j])];
+  SurfaceIndex targetIndex(ttris, targetSides, m);
+  std::vector<char> targetOnSurface(m, 0);
+  for (const auto& t : ttris) targetOnSurface[t[0]] = targetOnSurface[t[1]] = targetOnSurface[t[2]] = 1;
   targetIndex.build(T);
   SurfaceIndex baseIndex(btris, bIn.sides, n);
   const Points targetNormals = vertexNormals(T, ttris);
@@ -131,8 +150,9 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   Registration out;
   Points X = B;  // the fitted base
   const double cosMax = std::cos(prm.maxNormalAngleDeg * M_PI / 180.0);
+  const size_t surfaceCount = static_cast<size_t>(std::count(targetOnSurface.begin(), targetOnSurface.end(), 1));
   const double targetWeight =
-      prm.targetTermWeight * static_cast<double>(n) / static_cast<double>(std::max<size_t>(m, 1));
+      prm.targetTermWeight * static_cast<double>(n) / static_cast<double>(std::max<size_t>(surfaceCount, 1));
   std::vector<SurfaceHit> bh(n), th(m);
   std::vector<char> bOk(n, 0), tOk(m, 0);
   double reject = 0;
@@ -157,7 +177,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     }
     for (size_t j = 0; j < m && targetSide; ++j) {
       const SurfaceHit& h = th[j];
-      tOk[j] = h.tri >= 0 && !baseIndex.onBoundary(h) &&
+      tOk[j] = targetOnSurface[j] && h.tri >= 0 && !baseIndex.onBoundary(h) &&
                normalsAgree(targetNormals[j], hitNormal(xNormals, btris[static_cast<size_t>(h.tri)], h.bary), cosMax);
     }
     reject = std::max(4.0 * median(bd), 1e-3);
@@ -263,7 +283,8 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   out.targetToBase.weight.resize(m);
   std::vector<double> res(m);
   parallelFor(m, [&](size_t j) {
-    SurfaceHit h = baseIndex.closest(T[j], tSide[j], &targetNormals[j], 0.0);
+    const auto r = static_cast<size_t>(rep[j]);
+    SurfaceHit h = baseIndex.closest(T[j], tSide[j], &targetNormals[r], 0.0);
     if (h.tri < 0) h = baseIndex.closest(T[j], tSide[j]);
     out.targetToBase.vertex[j] = btris[static_cast<size_t>(h.tri)];
     out.targetToBase.weight[j] = h.bary;

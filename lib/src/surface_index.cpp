@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <tuple>
 #include <utility>
 
 namespace ft {
@@ -24,6 +25,83 @@ std::vector<char> boundaryVertices(size_t vertexCount, const std::vector<std::ar
     i = j;
   }
   return out;
+}
+
+std::vector<int> coincidentRepresentatives(const Points& positions) {
+  std::vector<int> order(positions.size()), rep(positions.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  auto key = [&](int i) { const Vec3& p = positions[static_cast<size_t>(i)]; return std::make_tuple(p.x(), p.y(), p.z()); };
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key(a) < key(b); });
+  for (size_t k = 0; k < order.size(); ++k) {
+    const int v = order[k];
+    rep[static_cast<size_t>(v)] = (k > 0 && key(order[k - 1]) == key(v)) ? rep[static_cast<size_t>(order[k - 1])] : v;
+  }
+  return rep;
+}
+
+std::vector<std::array<int, 3>> weldedAndOriented(const std::vector<std::array<int, 3>>& tris,
+                                                  const std::vector<int>& rep) {
+  std::vector<std::array<int, 3>> t;
+  t.reserve(tris.size());
+  for (const auto& tri : tris) {
+    const std::array<int, 3> w{rep[static_cast<size_t>(tri[0])], rep[static_cast<size_t>(tri[1])],
+                               rep[static_cast<size_t>(tri[2])]};
+    if (w[0] != w[1] && w[1] != w[2] && w[0] != w[2]) t.push_back(w);
+  }
+  // Triangles by undirected edge, to walk each piece across its edges.
+  std::vector<std::tuple<int, int, int>> edges;  // (min, max, triangle)
+  edges.reserve(t.size() * 3);
+  for (size_t i = 0; i < t.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[i][k], b = t[i][(k + 1) % 3];
+      edges.emplace_back(std::min(a, b), std::max(a, b), static_cast<int>(i));
+    }
+  std::sort(edges.begin(), edges.end());
+  std::vector<std::vector<int>> nbr(t.size());
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && std::get<0>(edges[j]) == std::get<0>(edges[i]) &&
+           std::get<1>(edges[j]) == std::get<1>(edges[i]))
+      ++j;
+    if (j - i == 2) {  // a manifold edge; non-manifold ones decide nothing
+      nbr[static_cast<size_t>(std::get<2>(edges[i]))].push_back(std::get<2>(edges[i + 1]));
+      nbr[static_cast<size_t>(std::get<2>(edges[i + 1]))].push_back(std::get<2>(edges[i]));
+    }
+    i = j;
+  }
+  auto hasDirected = [](const std::array<int, 3>& tri, int a, int b) {
+    for (int k = 0; k < 3; ++k)
+      if (tri[k] == a && tri[(k + 1) % 3] == b) return true;
+    return false;
+  };
+  std::vector<char> seen(t.size(), 0), flipped(t.size(), 0);
+  for (size_t start = 0; start < t.size(); ++start) {
+    if (seen[start]) continue;
+    std::vector<int> piece{static_cast<int>(start)};
+    seen[start] = 1;
+    for (size_t q = 0; q < piece.size(); ++q) {
+      const auto cur = static_cast<size_t>(piece[q]);
+      for (int nb : nbr[cur]) {
+        const auto o = static_cast<size_t>(nb);
+        if (seen[o]) continue;
+        seen[o] = 1;
+        // Consistent neighbours run their shared edge in opposite directions.
+        bool same = false;
+        for (int k = 0; k < 3; ++k)
+          if (hasDirected(t[o], t[cur][k], t[cur][(k + 1) % 3])) same = true;
+        if (same) {
+          std::swap(t[o][1], t[o][2]);
+          flipped[o] = !flipped[o];
+        }
+        piece.push_back(nb);
+      }
+    }
+    size_t flips = 0;
+    for (int i : piece) flips += flipped[static_cast<size_t>(i)];
+    if (2 * flips > piece.size())
+      for (int i : piece) std::swap(t[static_cast<size_t>(i)][1], t[static_cast<size_t>(i)][2]);
+  }
+  return t;
 }
 
 SurfaceIndex::SurfaceIndex(const std::vector<std::array<int, 3>>& tris, std::vector<signed char> sides,

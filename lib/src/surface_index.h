@@ -21,6 +21,16 @@ inline int oppositeSide(int side) {
 /// 1 for vertices on an edge that only one triangle uses.
 std::vector<char> boundaryVertices(size_t vertexCount, const std::vector<std::array<int, 3>>& tris);
 
+/// For each vertex, the first vertex at exactly the same position: copies made
+/// at UV or normal seams are one point of the surface, not an opening.
+std::vector<int> coincidentRepresentatives(const Points& positions);
+
+/// The triangles with every vertex replaced by its representative, and
+/// oriented alike across shared edges within each piece (the majority's way
+/// wins), so that one flipped face does not read as a fold.
+std::vector<std::array<int, 3>> weldedAndOriented(const std::vector<std::array<int, 3>>& tris,
+                                                  const std::vector<int>& representative);
+
 struct SurfaceHit {
   int tri = -1;
   std::array<double, 3> bary{1, 0, 0};

@@ -520,7 +520,7 @@ TEST(GltfRead, TruncatedGlbIsInputErrorNamingTheFile) {
   const std::string empty = dir + "/empty.glb";
   test::spit(empty, "");
   test::expectInputError([&] { readGltfMesh(empty); }, empty, "empty");
-  test::expectInputError([&] { readGltfMesh(dir + "/missing.glb"); }, dir + "/missing.glb", "cannot open");
+  test::expectInputError([&] { readGltfMesh(dir + "/missing.glb"); }, dir + "/missing.glb", "file not found");  // as the OBJ and PLY readers say
 }
 
 TEST(GltfRead, AccessorOutOfRangeIsInputErrorNamingTheFile) {

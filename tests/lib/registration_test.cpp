@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace ft;
@@ -173,4 +174,19 @@ TEST(Registration, ResultDoesNotDependOnTheTargetsVertexOrder) {
   double worst = 0;
   for (size_t v = 0; v < a.size(); ++v) worst = std::max(worst, (a[v] - b[static_cast<size_t>(perm[v])]).norm());
   EXPECT_LT(worst, 1e-3);
+}
+
+TEST(Registration, ATargetExportedInsideOutGivesTheSameResult) {
+  const SlitPair p;
+  Mesh inverted = p.target;
+  for (size_t f = 0; f < inverted.polygonCount(); ++f)
+    std::reverse(inverted.polyVerts.begin() + inverted.polyStart[f] + 1,
+                 inverted.polyVerts.begin() + inverted.polyStart[f + 1]);
+  Points d(p.base.vertexCount());
+  for (size_t v = 0; v < d.size(); ++v) d[v] = Vec3(0.01, 0.03 * p.base.positions[v].x(), 0);
+  const Points a = TransferSetup(p.base, p.bl, p.target, p.tl, registration()).transferDisplacement(d);
+  const Points b = TransferSetup(p.base, p.bl, inverted, p.tl, registration()).transferDisplacement(d);
+  double worst = 0;
+  for (size_t v = 0; v < a.size(); ++v) worst = std::max(worst, (a[v] - b[v]).norm());
+  EXPECT_LT(worst, 1e-9);
 }
