@@ -15,6 +15,9 @@
 //  - A node transform with a negative determinant mirrors the mesh; baking it
 //    into the positions reverses the triangle corner order so that the faces
 //    keep their outward side (glTF renders such nodes with flipped winding).
+//  - Writing puts the node transform the mesh was read with back on the node
+//    and writes local coordinates (the inverse of the baking), reversing the
+//    corners again under a mirror, so an export lines up with its source.
 //  - Primitives that share the same vertex accessors (as some exporters write
 //    a multi-material mesh) share their vertices instead of copying them.
 #include "facetransfer/gltf_io.h"
@@ -537,6 +540,9 @@ Loaded loadMesh(const tinygltf::Model& m, const std::string& path, bool withTarg
   Reader reader(m, path);
   Mesh& mesh = out.mesh;
   mesh.name = path;
+  // Kept for writeGltf to put the node back; a singular transform has
+  // flattened the mesh beyond recovery, so there is nothing to put back.
+  if (out.placement.node >= 0 && std::abs(det) > 1e-12 * std::pow(L.norm(), 3)) mesh.nodeTransform = W;
   const size_t ntargets = gm.primitives[0].targets.size();
   bool anyUV = false, anyNormal = false;
   for (const auto& p : gm.primitives) {
@@ -777,6 +783,36 @@ std::vector<float> packVec3(const Points& p, const std::string& path, const std:
   return out;
 }
 
+/// Sets the node's transform: TRS when `T` is a rotation and a per-axis
+/// scale (a mirror as one negative scale) to within rounding, as most tools
+/// expect; else the matrix itself (a shear has no TRS form). The identity
+/// writes nothing.
+void setNodeTransform(tinygltf::Node& node, const Mat4& T) {
+  if (T == Mat4::Identity()) return;
+  const Mat3 A = T.block<3, 3>(0, 0);
+  const Vec3 t = T.block<3, 1>(0, 3);
+  Vec3 scale = A.colwise().norm().transpose();
+  if (A.determinant() < 0) scale.x() = -scale.x();
+  const double tol = 1e-9 * std::max(1.0, A.cwiseAbs().maxCoeff());
+  bool trs = scale.cwiseAbs().minCoeff() > 0;
+  Mat3 R = Mat3::Identity();
+  if (trs) {
+    R = A * scale.cwiseInverse().asDiagonal();
+    trs = (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff() < 1e-9 && R.determinant() > 0;
+  }
+  Eigen::Quaterniond q(R);
+  q.normalize();
+  if (q.w() < 0) q.coeffs() = -q.coeffs();  // the same rotation; w >= 0 for stable output
+  if (trs) trs = (q.toRotationMatrix() * scale.asDiagonal() - A).cwiseAbs().maxCoeff() <= tol;
+  if (!trs) {
+    node.matrix.assign(T.data(), T.data() + 16);  // column-major, as glTF's
+    return;
+  }
+  if (t != Vec3::Zero()) node.translation = {t.x(), t.y(), t.z()};
+  if (q.vec() != Vec3::Zero()) node.rotation = {q.x(), q.y(), q.z(), q.w()};
+  if (scale != Vec3::Ones()) node.scale = {scale.x(), scale.y(), scale.z()};
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------
@@ -820,6 +856,31 @@ void writeGltf(const std::string& path, const Mesh& mesh, const Points& neutral,
     if (v < 0 || static_cast<size_t>(v) >= n)
       throw InputError(path, "a polygon refers to vertex " + std::to_string(v) + " of " + str(n));
 
+  // Everything written is in the node's local space: positions through the
+  // inverse transform, displacements through the inverse of its linear part.
+  Mat4 T = Mat4::Identity();
+  if (mesh.nodeTransform) {
+    T = *mesh.nodeTransform;
+    if (!T.allFinite() || (T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9)
+      throw InputError(path, "the mesh's node transform is not a finite affine matrix");
+  }
+  const Mat3 A = T.block<3, 3>(0, 0);
+  const Vec3 shift = T.block<3, 1>(0, 3);
+  const double det = A.determinant();
+  if (!(std::abs(det) > 1e-12 * std::pow(A.norm(), 3)))
+    throw InputError(path, "the mesh's node transform is singular: local coordinates cannot be written");
+  const Mat3 Ainv = A.inverse();
+  const bool identity = T == Mat4::Identity();
+  Points local = neutral;
+  std::vector<Points> localTargets;
+  if (!identity) {
+    for (auto& p : local) p = Ainv * (p - shift);
+    localTargets = targets;
+    for (auto& d : localTargets)
+      for (auto& v : d) v = Ainv * v;
+  }
+  const std::vector<Points>& deltas = identity ? targets : localTargets;
+
   Builder b;
   tinygltf::Model& model = b.model;
   model.asset.version = "2.0";
@@ -829,14 +890,21 @@ void writeGltf(const std::string& path, const Mesh& mesh, const Points& neutral,
   geo.positions = neutral;
   geo.polyStart = mesh.polyStart;
   geo.polyVerts = mesh.polyVerts;
-  const Triangulation tri = triangulate(geo);
+  Triangulation tri = triangulate(geo);
   if (tri.tris.empty()) throw InputError(path, "the mesh has no non-degenerate triangles to write");
+  // A mirroring node makes renderers flip the winding, so the corners are
+  // reversed to keep the outward side (the inverse of what reading does).
+  if (det < 0)
+    for (auto& t : tri.tris) std::swap(t[1], t[2]);
 
   tinygltf::Primitive prim;
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   prim.attributes["POSITION"] =
-      b.floats(packVec3(neutral, path, "neutral position"), TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
-  const Points restNormals = vertexNormals(neutral, tri.tris);
+      b.floats(packVec3(local, path, "neutral position"), TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+  // Face normals of the local triangles (reversed under a mirror) go to the
+  // world's outward normals by the node's inverse transpose, as renderers
+  // transform NORMAL, so computing them locally is the inverse transpose.
+  const Points restNormals = vertexNormals(local, tri.tris);
   prim.attributes["NORMAL"] =
       b.floats(packVec3(restNormals, path, "normal"), TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
   if (mesh.hasUV()) {
@@ -874,11 +942,11 @@ void writeGltf(const std::string& path, const Mesh& mesh, const Points& neutral,
     const std::string what = "target '" + targetNames[k] + "'";
     std::map<std::string, int> attrs;
     attrs["POSITION"] =
-        b.floats(packVec3(targets[k], path, what), TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+        b.floats(packVec3(deltas[k], path, what), TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
     if (options.normalDeltas) {
       // The rest triangulation on the deformed positions: the same triangles
       // the renderer blends, so at weight 1 it gets the deformed normal.
-      for (size_t v = 0; v < n; ++v) deformed[v] = neutral[v] + targets[k][v];
+      for (size_t v = 0; v < n; ++v) deformed[v] = local[v] + deltas[k][v];
       Points delta = vertexNormals(deformed, tri.tris);
       for (size_t v = 0; v < n; ++v) delta[v] -= restNormals[v];
       attrs["NORMAL"] =
@@ -905,6 +973,7 @@ void writeGltf(const std::string& path, const Mesh& mesh, const Points& neutral,
   tinygltf::Node node;
   node.name = stem;
   node.mesh = 0;
+  setNodeTransform(node, T);
   model.nodes.push_back(node);
   tinygltf::Scene scene;
   scene.nodes.push_back(0);

@@ -14,7 +14,8 @@ namespace ft {
 /// primitives that use the very same vertex accessors share their vertices.
 /// UVs and normals are indexed by vertex; UVs are flipped to the OBJ
 /// convention (v = 1 - v_glTF). A mirroring transform reverses the triangle
-/// corner order. Every range, index and number is checked:
+/// corner order. The node's world transform is kept in Mesh::nodeTransform.
+/// Every range, index and number is checked:
 /// \throw InputError naming the file and the element ("accessor 3: ...").
 Mesh readGltfMesh(const std::string& path);
 
@@ -45,6 +46,11 @@ struct GltfWriteOptions {
 /// vertex takes the UV of its first corner and UV seams become per-vertex
 /// (vertices are never split). Polygons are fanned into triangles
 /// (degenerate ones dropped); normals are recomputed.
+/// With mesh.nodeTransform set, `neutral` and `targets` are still in world
+/// space: the node gets that transform (TRS when it decomposes, else a
+/// matrix) and the data is written in its local space, with the triangle
+/// corners reversed under a mirror, so the file lines up with its source.
+/// \throw InputError if that transform is singular or not affine.
 void writeGltf(const std::string& path, const Mesh& mesh, const Points& neutral,
                const std::vector<std::string>& targetNames,
                const std::vector<Points>& targets, const WeightsAnimation* animation = nullptr,

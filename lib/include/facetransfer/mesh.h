@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,17 @@ struct Mesh {
   std::vector<int> polyNormal;  ///< per corner, -1 for none; empty if no normals
   std::vector<Vec2> uvs;
   Points normals;
+
+  /// Where a glTF mesh sat in its scene: the world transform of its node
+  /// (the product down the node hierarchy), already baked into `positions`,
+  /// so everything here works in world space. It is kept so that writeGltf
+  /// can put the node back and write local coordinates, and the exported
+  /// file lines up with the source scene. Only one node's mesh is ever read
+  /// (its primitives all share the node, so one transform covers them all);
+  /// a mesh merged from several nodes would have no single transform and
+  /// must leave this empty. Empty for other formats, for meshes without a
+  /// node, and for singular transforms (those cannot be undone).
+  std::optional<Eigen::Matrix4d> nodeTransform;
 
   size_t vertexCount() const { return positions.size(); }
   size_t polygonCount() const { return polyStart.size() - 1; }
