@@ -342,6 +342,170 @@ TEST(GltfIo, NormalDeltasAreTheDeformedNormalMinusTheRestNormal) {
   EXPECT_FALSE(plain.doc["meshes"][0]["primitives"][0]["targets"][0].contains("NORMAL"));
 }
 
+// --- node transforms on export ----------------------------------------------
+
+/// The grid shapes written as a .gltf whose mesh hangs under `nodes` (the
+/// last node gets the mesh, node 0 is the scene's root): a scene made by
+/// another tool, with the grid's coordinates as its local data.
+std::string placedGrid(const std::string& dir, const json& nodes) {
+  const Shapes s = gridShapes();
+  const std::string flat = dir + "/flat.gltf";
+  writeGltf(flat, s.mesh, s.mesh.positions, s.names, s.targets);
+  json doc = json::parse(slurp(flat));
+  doc["nodes"] = nodes;
+  doc["nodes"].back()["mesh"] = 0;
+  doc["scenes"] = {{{"nodes", {0}}}};
+  const std::string path = dir + "/placed.gltf";
+  spit(path, doc.dump());
+  return path;
+}
+
+Eigen::Matrix4d trs(const Vec3& t, const Eigen::Quaterniond& q, const Vec3& scale) {
+  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+  M.block<3, 3>(0, 0) = q.toRotationMatrix() * scale.asDiagonal();
+  M.block<3, 1>(0, 3) = t;
+  return M;
+}
+
+/// The node's transform as a matrix, from `matrix` or TRS.
+Eigen::Matrix4d nodeMatrix(const json& node) {
+  if (node.contains("matrix")) {
+    const auto v = node["matrix"].get<std::vector<double>>();
+    return Eigen::Map<const Eigen::Matrix4d>(v.data());
+  }
+  const auto t = node.value("translation", std::vector<double>{0, 0, 0});
+  const auto r = node.value("rotation", std::vector<double>{0, 0, 0, 1});
+  const auto sc = node.value("scale", std::vector<double>{1, 1, 1});
+  return trs(Vec3(t[0], t[1], t[2]), Eigen::Quaterniond(r[3], r[0], r[1], r[2]), Vec3(sc[0], sc[1], sc[2]));
+}
+
+/// Reads `src` as a base, writes it back as `out` (.glb) and reads that:
+/// the world data must survive, the file must be in the source's local
+/// space. Returns the written JSON.
+json expectNodeRoundTrip(const std::string& src, const std::string& out, const Eigen::Matrix4d& world) {
+  const BaseModel a = readGltfBase(src);
+  EXPECT_TRUE(a.neutral.nodeTransform.has_value());
+  if (!a.neutral.nodeTransform) return {};
+  EXPECT_LT((*a.neutral.nodeTransform - world).cwiseAbs().maxCoeff(), 1e-12);
+  std::vector<std::string> names;
+  std::vector<Points> targets;
+  for (const auto& p : a.poses) {
+    names.push_back(p.name);
+    targets.push_back(p.displacement);
+  }
+  GltfWriteOptions o;
+  o.normalDeltas = true;
+  writeGltf(out, a.neutral, a.neutral.positions, names, targets, nullptr, o);
+
+  const GlbParts g = splitGlb(slurp(out));
+  EXPECT_EQ(g.doc["nodes"].size(), 1u);
+  EXPECT_LT((nodeMatrix(g.doc["nodes"][0]) - world).cwiseAbs().maxCoeff(), 1e-9) << g.doc["nodes"][0].dump();
+  // The written vertices are the grid's own (local) coordinates.
+  const Shapes s = gridShapes();
+  const Points local = vec3s(g, g.doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"].get<int>());
+  EXPECT_EQ(local.size(), s.mesh.vertexCount());
+  for (size_t v = 0; v < local.size() && v < s.mesh.vertexCount(); ++v)
+    EXPECT_LT((local[v] - s.mesh.positions[v]).norm(), 1e-5) << v;
+
+  const BaseModel b = readGltfBase(out);
+  const double tol = 1e-5 * boundingDiagonal(a.neutral.positions);
+  EXPECT_EQ(b.neutral.vertexCount(), a.neutral.vertexCount());
+  if (b.neutral.vertexCount() != a.neutral.vertexCount()) return g.doc;
+  for (size_t v = 0; v < a.neutral.vertexCount(); ++v)
+    EXPECT_LT((b.neutral.positions[v] - a.neutral.positions[v]).norm(), tol) << v;
+  EXPECT_EQ(b.poses.size(), a.poses.size());
+  for (size_t k = 0; k < a.poses.size() && k < b.poses.size(); ++k)
+    for (size_t v = 0; v < a.neutral.vertexCount(); ++v)
+      EXPECT_LT((b.poses[k].displacement[v] - a.poses[k].displacement[v]).norm(), tol) << k << " " << v;
+  // The same triangles with the same corner order: the same outward side.
+  EXPECT_EQ(b.neutral.polyVerts, a.neutral.polyVerts);
+  EXPECT_TRUE(b.neutral.nodeTransform.has_value());
+  if (b.neutral.nodeTransform) {
+    EXPECT_LT((*b.neutral.nodeTransform - world).cwiseAbs().maxCoeff(), 1e-9);
+  }
+  // The written normals, as a renderer places them, face the world's outside.
+  const Points outward = vertexNormals(b.neutral.positions, triangulate(b.neutral).tris);
+  for (size_t v = 0; v < outward.size(); ++v) EXPECT_GT(b.neutral.normals[v].dot(outward[v]), 0.99) << v;
+  return g.doc;
+}
+
+TEST(GltfNode, TranslatedRotatedScaledNodeIsWrittenBackAsTRS) {
+  const std::string dir = test::tempDir("gltf_node_trs");
+  const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()));
+  const Vec3 t(0.5, -2, 10);
+  // Rotation and translation on a parent, a non-uniform scale on the mesh's node.
+  const json nodes = {{{"children", {1}}, {"translation", {t.x(), t.y(), t.z()}},
+                       {"rotation", {q.x(), q.y(), q.z(), q.w()}}},
+                      {{"scale", {2, 3, 0.5}}}};
+  const Eigen::Matrix4d world = trs(t, q, Vec3(2, 3, 0.5));
+  const json doc = expectNodeRoundTrip(placedGrid(dir, nodes), dir + "/out.glb", world);
+  ASSERT_FALSE(doc.empty());
+  const json& node = doc["nodes"][0];
+  EXPECT_FALSE(node.contains("matrix")) << node.dump();
+  ASSERT_TRUE(node.contains("scale"));
+  EXPECT_NEAR(node["scale"][0].get<double>(), 2, 1e-12);
+  EXPECT_NEAR(node["scale"][1].get<double>(), 3, 1e-12);
+  EXPECT_NEAR(node["scale"][2].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(node["translation"][2].get<double>(), 10, 1e-12);
+}
+
+TEST(GltfNode, MirroredNodeKeepsTheOutwardSide) {
+  const std::string dir = test::tempDir("gltf_node_mirror");
+  // x -> -x, then a quarter turn about y, uniform scale 1.5, moved.
+  Eigen::Matrix4d world = trs(Vec3(1, 2, 3), Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY())),
+                              Vec3(-1.5, 1.5, 1.5));
+  std::vector<double> m(world.data(), world.data() + 16);
+  const std::string src = placedGrid(dir, json::array({{{"matrix", m}}}));
+  const Mesh read = readGltfMesh(src);
+  // Reading reversed the corners (the mirror); writing must reverse them back.
+  const json doc = expectNodeRoundTrip(src, dir + "/out.glb", world);
+  ASSERT_FALSE(doc.empty());
+  const Eigen::Matrix3d written = nodeMatrix(doc["nodes"][0]).block<3, 3>(0, 0);
+  EXPECT_LT(written.determinant(), 0);
+
+  // At weight 1 the blended NORMAL, through the node's inverse transpose, is
+  // the deformed mesh's outward normal in the world.
+  const GlbParts g = splitGlb(slurp(dir + "/out.glb"));
+  const json& prim = g.doc["meshes"][0]["primitives"][0];
+  const Points rest = vec3s(g, prim["attributes"]["NORMAL"].get<int>());
+  const Points delta = vec3s(g, prim["targets"][0]["NORMAL"].get<int>());
+  const BaseModel a = readGltfBase(src);
+  Points deformed = a.neutral.positions;
+  for (size_t v = 0; v < deformed.size(); ++v) deformed[v] += a.poses[0].displacement[v];
+  const Points want = vertexNormals(deformed, triangulate(read).tris);
+  const Eigen::Matrix3d invT = world.block<3, 3>(0, 0).inverse().transpose();
+  for (size_t v = 0; v < want.size(); ++v)
+    EXPECT_LT(((invT * (rest[v] + delta[v])).normalized() - want[v]).norm(), 1e-5) << v;
+}
+
+TEST(GltfNode, ShearIsWrittenAsAMatrixAndIdentityOrNoNodeWritesNone) {
+  const std::string dir = test::tempDir("gltf_node_shear");
+  Eigen::Matrix4d shear = Eigen::Matrix4d::Identity();
+  shear(0, 1) = 0.4;  // x += 0.4 y: no rotation and scale make this
+  shear(2, 3) = -1;
+  std::vector<double> m(shear.data(), shear.data() + 16);
+  const json doc = expectNodeRoundTrip(placedGrid(dir, json::array({{{"matrix", m}}})), dir + "/out.glb", shear);
+  ASSERT_FALSE(doc.empty());
+  EXPECT_TRUE(doc["nodes"][0].contains("matrix"));
+
+  // A mesh from a file without transforms writes a bare node.
+  const Shapes s = gridShapes();
+  EXPECT_FALSE(s.mesh.nodeTransform.has_value());
+  writeGltf(dir + "/bare.glb", s.mesh, s.mesh.positions, {}, {});
+  const json bare = splitGlb(slurp(dir + "/bare.glb")).doc["nodes"][0];
+  for (const char* key : {"matrix", "translation", "rotation", "scale"}) EXPECT_FALSE(bare.contains(key)) << key;
+
+  // A flattening node cannot be undone: the mesh keeps no transform, and a
+  // singular one given to the writer is refused.
+  const Mesh flat = readGltfMesh(placedGrid(dir, json::array({{{"scale", {1, 0, 1}}}})));
+  EXPECT_FALSE(flat.nodeTransform.has_value());
+  Mesh bad = s.mesh;
+  bad.nodeTransform = Eigen::Matrix4d::Identity();
+  (*bad.nodeTransform)(1, 1) = 0;
+  expectInputError([&] { writeGltf(dir + "/bad.glb", bad, bad.positions, {}, {}); }, dir + "/bad.glb",
+                   "node transform is singular");
+}
+
 // --- reading hand-made files -------------------------------------------------------
 
 TEST(GltfRead, BakesParentScaleAndNodeTranslationRotation) {
