@@ -25,7 +25,22 @@ T=(--target "$demo/target/neutral.obj" --target-landmarks "$demo/target/landmark
 "$ft" -q transfer "${B[@]}" "${T[@]}" --gltf-normals --glb "$out/normals.glb" || exit 1
 "$ft" -q sequence "${B[@]}" "${T[@]}" --livelink "$repo/tests/data/livelink_take.csv" --gltf-normals \
   --glb "$out/livelink.gltf" || exit 1
-files=("$out/poses.glb" "$out/poses.gltf" "$out/anim.glb" "$out/normals.glb" "$out/livelink.gltf")
+# Targets whose mesh sits under a node transform (TRS; a mirroring matrix):
+# the export writes that node back with local data and, for the mirror,
+# reversed triangles. The target glb is our own neutral-only export, placed.
+"$ft" -q transfer "${B[@]}" "${T[@]}" --poses jawOpen --glb "$out/target.glb" || exit 1
+place() { NODE_PATH="$work/node_modules" node "$here/place_glb.js" "$out/target.glb" "$out/$1" "$2" || exit 1; }
+place target_trs.glb '{"translation": [0.1, -0.2, 1.5], "rotation": [0, 0.38268343, 0, 0.92387953], "scale": [2, 2, 0.5]}'
+place target_mirror.glb '{"matrix": [-0.01, 0, 0, 0, 0, 0.01, 0, 0, 0, 0, 0.01, 0, 0, 1.6, 0, 1]}'
+TL=(--target-landmarks "$demo/target/landmarks.json")
+"$ft" -q transfer "${B[@]}" --target "$out/target_trs.glb" "${TL[@]}" --gltf-normals --glb "$out/placed_trs.glb" || exit 1
+"$ft" -q sequence "${B[@]}" --target "$out/target_mirror.glb" "${TL[@]}" --livelink "$repo/tests/data/livelink_take.csv" \
+  --glb "$out/placed_mirror.gltf" || exit 1
+for f in placed_trs.glb placed_mirror.gltf; do
+  grep -aq '"matrix"\|"translation"' "$out/$f" || { echo "FAIL $f: no node transform written"; exit 1; }
+done
+files=("$out/poses.glb" "$out/poses.gltf" "$out/anim.glb" "$out/normals.glb" "$out/livelink.gltf"
+       "$out/placed_trs.glb" "$out/placed_mirror.gltf")
 NODE_PATH="$work/node_modules" node "$here/validate_gltf.js" "${files[@]}"
 rc=$?
 [ $rc = 0 ] && echo "${#files[@]} passed, 0 failed" || echo "some of ${#files[@]} failed"
