@@ -327,12 +327,12 @@ std::string placedGrid(const std::string& dir, const json& nodes) {
   const Shapes s = gridShapes();
   const std::string flat = dir + "/flat.gltf";
   writeGltf(flat, s.mesh, s.mesh.positions, s.names, s.targets);
-  json doc = json::parse(slurp(flat));
+  json doc = json::parse(test::slurp(flat));
   doc["nodes"] = nodes;
   doc["nodes"].back()["mesh"] = 0;
   doc["scenes"] = {{{"nodes", {0}}}};
   const std::string path = dir + "/placed.gltf";
-  spit(path, doc.dump());
+  test::spit(path, doc.dump());
   return path;
 }
 
@@ -373,7 +373,7 @@ json expectNodeRoundTrip(const std::string& src, const std::string& out, const E
   o.normalDeltas = true;
   writeGltf(out, a.neutral, a.neutral.positions, names, targets, nullptr, o);
 
-  const GlbParts g = splitGlb(slurp(out));
+  const GlbParts g = splitGlb(test::slurp(out));
   EXPECT_EQ(g.doc["nodes"].size(), 1u);
   EXPECT_LT((nodeMatrix(g.doc["nodes"][0]) - world).cwiseAbs().maxCoeff(), 1e-9) << g.doc["nodes"][0].dump();
   // The written vertices are the grid's own (local) coordinates.
@@ -441,7 +441,7 @@ TEST(GltfNode, MirroredNodeKeepsTheOutwardSide) {
 
   // At weight 1 the blended NORMAL, through the node's inverse transpose, is
   // the deformed mesh's outward normal in the world.
-  const GlbParts g = splitGlb(slurp(dir + "/out.glb"));
+  const GlbParts g = splitGlb(test::slurp(dir + "/out.glb"));
   const json& prim = g.doc["meshes"][0]["primitives"][0];
   const Points rest = vec3s(g, prim["attributes"]["NORMAL"].get<int>());
   const Points delta = vec3s(g, prim["targets"][0]["NORMAL"].get<int>());
@@ -468,7 +468,7 @@ TEST(GltfNode, ShearIsWrittenAsAMatrixAndIdentityOrNoNodeWritesNone) {
   const Shapes s = gridShapes();
   EXPECT_FALSE(s.mesh.nodeTransform.has_value());
   writeGltf(dir + "/bare.glb", s.mesh, s.mesh.positions, {}, {});
-  const json bare = splitGlb(slurp(dir + "/bare.glb")).doc["nodes"][0];
+  const json bare = splitGlb(test::slurp(dir + "/bare.glb")).doc["nodes"][0];
   for (const char* key : {"matrix", "translation", "rotation", "scale"}) EXPECT_FALSE(bare.contains(key)) << key;
 
   // A flattening node cannot be undone: the mesh keeps no transform, and a
@@ -478,7 +478,7 @@ TEST(GltfNode, ShearIsWrittenAsAMatrixAndIdentityOrNoNodeWritesNone) {
   Mesh bad = s.mesh;
   bad.nodeTransform = Eigen::Matrix4d::Identity();
   (*bad.nodeTransform)(1, 1) = 0;
-  expectInputError([&] { writeGltf(dir + "/bad.glb", bad, bad.positions, {}, {}); }, dir + "/bad.glb",
+  test::expectInputError([&] { writeGltf(dir + "/bad.glb", bad, bad.positions, {}, {}); }, dir + "/bad.glb",
                    "node transform is singular");
 }
 
