@@ -1,6 +1,7 @@
 // METHOD.md §2: extraction from the base. A pose is its displacement field
 // D(v) = expressed(v) - neutral(v).
 #include "facetransfer/base_model.h"
+#include "facetransfer/threads.h"
 
 #include "facetransfer/error.h"
 #include "facetransfer/gltf_io.h"
@@ -61,7 +62,7 @@ BaseModel loadBaseObjFolder(const std::string& neutral, const std::string& shape
       }
     }
   };
-  const unsigned threads = std::max(1u, std::min<unsigned>(std::thread::hardware_concurrency(), 8));
+  const unsigned threads = std::max(1u, std::min<unsigned>(threadCount(), 8));
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();

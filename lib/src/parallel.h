@@ -1,5 +1,7 @@
 // A minimal parallel loop over an index range on all cores (internal).
 #pragma once
+#include "facetransfer/threads.h"
+
 #include <algorithm>
 #include <atomic>
 #include <exception>
@@ -9,11 +11,11 @@
 
 namespace ft {
 
-/// Calls fn(i) for i in [0, n) in chunks on up to hardware_concurrency
-/// threads. The first exception thrown by fn is rethrown here.
+/// Calls fn(i) for i in [0, n) in chunks on up to threadCount() threads
+/// (threads.h). The first exception thrown by fn is rethrown here.
 template <class Fn>
 void parallelFor(size_t n, Fn&& fn, size_t chunk = 1024) {
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned hw = threadCount();
   const unsigned threads = static_cast<unsigned>(std::min<size_t>(hw, (n + chunk - 1) / chunk));
   if (threads <= 1) {
     for (size_t i = 0; i < n; ++i) fn(i);
