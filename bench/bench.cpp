@@ -1,27 +1,42 @@
-// facetransfer_bench: wall time and peak memory of each stage, per target
-// size, against the ICT base (../shared/data/ict). Targets of growing size
-// are made by midpoint subdivision of dev_remesh_id (original vertices keep
-// their indices, so the landmarks stay valid). Not part of ctest.
+// facetransfer_bench (issue 5): wall time and peak memory of each stage, per
+// base and target size. Targets are ICT meshes refined without moving a
+// vertex, so the landmarks keep their indices and the surface its shape:
+//   m  midpoint subdivision (each triangle into four, vertices x4)
+//   s  sqrt(3) split (a vertex at each triangle's centroid, the old edges
+//      flipped to join neighbouring centroids; vertices x3)
+// "dense:ms" is dev_dense_id refined by m then s. The 100k base is the ICT
+// base refined by "ss", every shape the same way (a new vertex is the mean of
+// its parents in every shape). Each target size runs in its own child
+// process, so the peak memory (getrusage maxrss) of a row is that size's own.
+// Not part of ctest.
 //
-//   build/bin/facetransfer_bench [--shared DIR] [--levels N] [--runs K]
+//   build/bin/facetransfer_bench [--shared DIR] [--runs K] [--targets A,B,..]
+//       [--base ict|ict:ss] [--exact-max N] [--registration-max N]
+//       [--threads SPEC] [--frame-eval] [--write-target SPEC DIR]
 #include "facetransfer/base_model.h"
 #include "facetransfer/gltf_io.h"
 #include "facetransfer/io.h"
 #include "facetransfer/matching.h"
 #include "facetransfer/regions.h"
 #include "facetransfer/sequence.h"
+#include "facetransfer/threads.h"
 #include "facetransfer/transfer.h"
 
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <sstream>
 #include <string>
+#include <unordered_map>
 
 using namespace ft;
 namespace fs = std::filesystem;
@@ -34,162 +49,419 @@ double peakMB() {
   return u.ru_maxrss / 1024.0;
 }
 
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
 template <class Fn>
 double medianSeconds(int runs, Fn&& fn) {
   std::vector<double> t;
-  for (int r = 0; r < runs; ++r) {
-    const auto a = std::chrono::steady_clock::now();
+  for (int r = 0; r < std::max(1, runs); ++r) {
+    const double a = now();
     fn();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+    t.push_back(now() - a);
   }
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
 }
 
-// One level of midpoint subdivision: each triangle becomes four.
-Mesh subdivide(const Mesh& m) {
+// A refined mesh and, for each vertex past the original ones, the original
+// vertices it is the mean of: the same rule refines any per-vertex field.
+struct Refined {
+  Mesh mesh;
+  std::vector<std::vector<int>> parents;
+};
+
+Refined midpointSplit(const Mesh& m) {
   const Triangulation t = triangulate(m);
-  Mesh out;
-  out.name = m.name + "+sub";
-  out.positions = m.positions;
+  Refined r;
+  r.mesh.name = m.name;
+  r.mesh.positions = m.positions;
   std::map<std::pair<int, int>, int> mid;
   auto midpoint = [&](int a, int b) {
     const auto key = std::minmax(a, b);
     auto it = mid.find(key);
     if (it != mid.end()) return it->second;
-    out.positions.push_back(0.5 * (m.positions[a] + m.positions[b]));
-    return mid[key] = static_cast<int>(out.positions.size()) - 1;
+    r.mesh.positions.push_back(0.5 * (m.positions[a] + m.positions[b]));
+    r.parents.push_back({a, b});
+    return mid[key] = static_cast<int>(r.mesh.positions.size()) - 1;
   };
   for (const auto& tri : t.tris) {
     const int ab = midpoint(tri[0], tri[1]), bc = midpoint(tri[1], tri[2]), ca = midpoint(tri[2], tri[0]);
-    out.addPolygon({tri[0], ab, ca});
-    out.addPolygon({ab, tri[1], bc});
-    out.addPolygon({ca, bc, tri[2]});
-    out.addPolygon({ab, bc, ca});
+    r.mesh.addPolygon({tri[0], ab, ca});
+    r.mesh.addPolygon({ab, tri[1], bc});
+    r.mesh.addPolygon({ca, bc, tri[2]});
+    r.mesh.addPolygon({ab, bc, ca});
+  }
+  return r;
+}
+
+Refined sqrt3Split(const Mesh& m) {
+  const Triangulation t = triangulate(m);
+  Refined r;
+  r.mesh.name = m.name;
+  r.mesh.positions = m.positions;
+  const int n = static_cast<int>(m.positions.size());
+  std::unordered_map<uint64_t, int> triOfEdge;  // directed edge a->b -> its triangle
+  triOfEdge.reserve(t.tris.size() * 3);
+  auto key = [](int a, int b) { return (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b); };
+  for (size_t i = 0; i < t.tris.size(); ++i) {
+    const auto& tri = t.tris[i];
+    r.mesh.positions.push_back((m.positions[tri[0]] + m.positions[tri[1]] + m.positions[tri[2]]) / 3);
+    r.parents.push_back({tri[0], tri[1], tri[2]});
+    for (int k = 0; k < 3; ++k) triOfEdge.emplace(key(tri[k], tri[(k + 1) % 3]), static_cast<int>(i));
+  }
+  for (size_t i = 0; i < t.tris.size(); ++i) {
+    const auto& tri = t.tris[i];
+    const int c = n + static_cast<int>(i);
+    for (int k = 0; k < 3; ++k) {
+      const int a = tri[k], b = tri[(k + 1) % 3];
+      const auto twin = triOfEdge.find(key(b, a));
+      // Each side of a flipped edge gives one triangle, a boundary edge keeps its own.
+      if (twin != triOfEdge.end()) r.mesh.addPolygon({a, n + twin->second, c});
+      else r.mesh.addPolygon({a, b, c});
+    }
+  }
+  return r;
+}
+
+Points refineField(const Points& p, const Refined& r) {
+  Points out = p;
+  out.reserve(p.size() + r.parents.size());
+  for (const auto& par : r.parents) {
+    Vec3 s = Vec3::Zero();
+    for (int v : par) s += p[v];
+    out.push_back(s / static_cast<double>(par.size()));
   }
   return out;
 }
 
-void row(const char* stage, size_t n, double secs, const std::string& extra = "") {
-  std::printf("| %-28s | %9zu | %10.3f | %8.0f | %s\n", stage, n, secs, peakMB(), extra.c_str());
+Refined refine(const Mesh& m, char op) {
+  if (op == 'm') return midpointSplit(m);
+  if (op == 's') return sqrt3Split(m);
+  throw std::runtime_error(std::string("unknown refinement '") + op + "' (use m or s)");
+}
+
+std::string opsOf(const std::string& spec) {
+  const auto c = spec.find(':');
+  return c == std::string::npos ? "" : spec.substr(c + 1);
+}
+
+// "remesh", "dense", "moved" are the ICT targets; ":ops" refines them.
+Mesh makeTarget(const std::string& shared, const std::string& spec, Landmarks& lm, std::string& lmFile) {
+  const std::string name = spec.substr(0, spec.find(':'));
+  const std::string dir = shared + "/targets/dev_" + (name == "remesh" ? "remesh_id" : name == "dense" ? "dense_id" : name);
+  Mesh m = readMesh(dir + "/neutral.obj");
+  lmFile = dir + "/landmarks.json";
+  lm = readLandmarks(lmFile, m);
+  for (char op : opsOf(spec)) m = refine(m, op).mesh;
+  m.name = spec;
+  return m;
+}
+
+BaseModel refineBase(const BaseModel& b, const std::string& ops) {
+  BaseModel out = b;
+  for (char op : ops) {
+    const Refined r = refine(out.neutral, op);
+    for (auto& p : out.poses) p.displacement = refineField(p.displacement, r);
+    out.neutral = r.mesh;
+  }
+  return out;
+}
+
+struct Options {
+  std::string shared = "../shared/data/ict";
+  int runs = 3;
+  std::vector<std::string> targets{"remesh", "dense", "dense:m", "dense:ms", "dense:mss"};
+  std::string base = "ict";
+  size_t exactMax = 130000, registrationMax = 400000, bruteMax = 40000;
+  std::string threads;  ///< a target spec for the 1- vs 2-thread rows
+  bool frameEval = false;
+  std::string tmp;
+};
+
+struct Printer {
+  std::string base, target;
+  void row(const char* stage, size_t n, double secs, const std::string& extra = "") const {
+    std::printf("| %-9s | %-10s | %8zu | %-34s | %9.3f | %7.0f | %s\n", base.c_str(), target.c_str(), n, stage, secs,
+                peakMB(), extra.c_str());
+    std::fflush(stdout);
+  }
+};
+
+std::string fmt(const char* f, double a, double b = 0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, f, a, b);
+  return buf;
+}
+
+double agreement(const Regions& a, const Regions& b) {
+  size_t same = 0;
+  for (size_t v = 0; v < a.label.size(); ++v) same += a.label[v] == b.label[v];
+  return 100.0 * same / a.label.size();
+}
+
+// The base as the CLI meets it: a neutral OBJ and 53 shape OBJs on disk.
+BaseModel loadBaseTimed(const Options& o, const Printer& pr, Landmarks& bl) {
+  const std::string ops = opsOf(o.base);
+  std::string neutral = o.shared + "/base/neutral.obj", shapes = o.shared + "/base/shapes";
+  const Mesh ictNeutral = readMesh(neutral);
+  bl = readLandmarks(o.shared + "/base/landmarks.json", ictNeutral);
+  if (!ops.empty()) {
+    const BaseModel refined = refineBase(loadBaseObjFolder(neutral, shapes), ops);
+    neutral = o.tmp + "/base/neutral.obj";
+    shapes = o.tmp + "/base/shapes";
+    fs::create_directories(shapes);
+    writeObj(neutral, refined.neutral, refined.neutral.positions);
+    for (const auto& p : refined.poses) {
+      Points q = refined.neutral.positions;
+      for (size_t v = 0; v < q.size(); ++v) q[v] += p.displacement[v];
+      writeObj(shapes + "/" + p.name + ".obj", refined.neutral, q);
+    }
+  }
+  BaseModel base;
+  const double t = medianSeconds(o.runs, [&] { base = loadBaseObjFolder(neutral, shapes); });
+  pr.row("load base (54 OBJ)", base.neutral.vertexCount(), t);
+  return base;
+}
+
+void benchTarget(const Options& o, const std::string& spec) {
+  Printer pr{o.base, spec};
+  Landmarks bl, tl;
+  const BaseModel base = loadBaseTimed(o, pr, bl);
+  std::string lmFile;
+  {
+    const Mesh made = makeTarget(o.shared, spec, tl, lmFile);
+    writeObj(o.tmp + "/target.obj", made, made.positions);
+  }
+  Mesh target;
+  const double tLoad = medianSeconds(o.runs, [&] { target = readMesh(o.tmp + "/target.obj"); });
+  const size_t n = target.vertexCount();
+  pr.row("load target OBJ", n, tLoad);
+  const int heavyRuns = n > 150000 ? 1 : o.runs;  // one run of the slow stages on big meshes
+
+  Frame bf, tf;
+  Points bc, tc;
+  const double tNorm = medianSeconds(o.runs, [&] {
+    bf = baseFrame(base.neutral.positions, bl);
+    tf = targetFrame(target.positions, tl, base.neutral.positions, bl);
+    bc = bf.toCommon(base.neutral.positions);
+    tc = tf.toCommon(target.positions);
+  });
+  pr.row("normalize (both)", n, tNorm);
+
+  const Triangulation bt = triangulate(base.neutral), tt = triangulate(target);
+  const std::vector<int> bsrc(bl.vertex.begin(), bl.vertex.end()), tsrc(tl.vertex.begin(), tl.vertex.end());
+  Regions br, tr, tdj, tex;
+  const double tBr = medianSeconds(o.runs, [&] { br = fastMarchingRegions(bc, bt.tris, bsrc); });
+  pr.row("regions base, fast marching", base.neutral.vertexCount(), tBr);
+  const double tTr = medianSeconds(o.runs, [&] { tr = fastMarchingRegions(tc, tt.tris, tsrc); });
+  const double tDj = medianSeconds(o.runs, [&] { tdj = dijkstraRegions(tc, vertexAdjacency(n, tt.tris), tsrc); });
+  if (n <= o.exactMax) {
+    const double tEx = medianSeconds(1, [&] { tex = exactGeodesicRegions(tc, tt.tris, tsrc); });
+    pr.row("regions target, CGAL exact", n, tEx, "reference, 1 run");
+    pr.row("regions target, fast marching", n, tTr,
+           fmt("%.2f%% equal to exact, %.0fx faster", agreement(tr, tex), tEx / tTr));
+    pr.row("regions target, dijkstra", n, tDj, fmt("%.2f%% equal to exact", agreement(tdj, tex)));
+  } else {
+    pr.row("regions target, fast marching", n, tTr, "CGAL exact skipped (too slow above --exact-max)");
+    pr.row("regions target, dijkstra", n, tDj, fmt("%.2f%% equal to fast marching", agreement(tdj, tr)));
+  }
+
+  const double tMatch = medianSeconds(heavyRuns, [&] {
+    matchVertices(bc, bt.tris, br, bsrc, tc, tr, tsrc, MatchMode::Surface);
+  });
+  pr.row("matching, kd-tree (surface)", n, tMatch);
+  if (n <= o.bruteMax) {
+    const double tTree = medianSeconds(o.runs, [&] { matchVertices(bc, bt.tris, br, bsrc, tc, tr, tsrc, MatchMode::Vertex); });
+    const double tBrute = medianSeconds(1, [&] { matchVerticesBruteForce(bc, br, bsrc, tc, tr, tsrc); });
+    pr.row("matching, kd-tree (vertex)", n, tTree);
+    pr.row("matching, brute force (thesis)", n, tBrute, fmt("kd-tree is %.0fx faster", tBrute / tTree));
+  }
+
+  Settings vs;
+  vs.method = Method::Vertex;
+  std::unique_ptr<TransferSetup> setup;
+  const double tVs = medianSeconds(heavyRuns, [&] { setup = std::make_unique<TransferSetup>(base.neutral, bl, target, tl, vs); });
+  pr.row("setup vertex (regions+matching)", n, tVs);
+  if (n <= o.registrationMax) {
+    std::unique_ptr<TransferSetup> reg;
+    const double tRs = medianSeconds(n > 50000 ? 1 : o.runs, [&] {
+      reg = std::make_unique<TransferSetup>(base.neutral, bl, target, tl, Settings{});
+    });
+    pr.row("setup registration (default)", n, tRs);
+  }
+
+  std::vector<Points> poses;
+  const double tPoses = medianSeconds(o.runs, [&] { poses = transferPoses(*setup, base); });
+  pr.row("transfer all 53 poses", n, tPoses);
+
+  // A 1000-frame weight animation: three poses overlapping at a time.
+  Points frame;
+  double checksum = 0;
+  std::vector<double> w(poses.size(), 0.0);
+  const double tBake = medianSeconds(heavyRuns, [&] {
+    for (int f = 0; f < 1000; ++f) {
+      std::fill(w.begin(), w.end(), 0.0);
+      for (int k = 0; k < 3; ++k) w[(f / 40 + k * 7) % w.size()] = 0.5 + 0.5 * std::sin(0.05 * f + k);
+      evaluateFrame(target.positions, poses, w, frame);
+      checksum += frame[f % n].x();
+    }
+  });
+  pr.row("bake 1000 frames (3 poses active)", n, tBake, fmt("checksum %.6g", checksum));
+
+  std::vector<std::string> names;
+  for (const auto& p : base.poses) names.push_back(p.name);
+  const double tGlb = medianSeconds(heavyRuns, [&] { writeGltf(o.tmp + "/bench.glb", target, target.positions, names, poses); });
+  pr.row("export .glb (53 morph targets)", n, tGlb, fmt("%.0f MB", fs::file_size(o.tmp + "/bench.glb") / 1e6));
+  fs::remove(o.tmp + "/bench.glb");
+  ObjSequenceOptions so;
+  const double tSeq = medianSeconds(1, [&] {
+    writeObjSequence(o.tmp + "/seq", target, 100, [&](size_t f, Points& p) {
+      std::fill(w.begin(), w.end(), 0.0);
+      w[f % w.size()] = 1;
+      evaluateFrame(target.positions, poses, w, p);
+    }, so);
+  });
+  pr.row("export OBJ sequence x100", n, tSeq);
+  fs::remove_all(o.tmp + "/seq");
+  pr.row("peak of the whole pipeline", n, 0, "maxrss of this size's process");
+}
+
+// The same stages on 1 and on 2 threads.
+void benchThreads(const Options& o, const std::string& spec) {
+  Printer pr{o.base, spec};
+  Landmarks bl, tl;
+  std::string lmFile;
+  const BaseModel base = loadBaseObjFolder(o.shared + "/base/neutral.obj", o.shared + "/base/shapes");
+  bl = readLandmarks(o.shared + "/base/landmarks.json", base.neutral);
+  const Mesh target = makeTarget(o.shared, spec, tl, lmFile);
+  const size_t n = target.vertexCount();
+  Settings vs;
+  vs.method = Method::Vertex;
+  std::map<unsigned, std::vector<double>> t;
+  for (unsigned threads : {1u, 2u}) {
+    setThreadCount(threads);
+    std::unique_ptr<TransferSetup> setup;
+    t[threads].push_back(medianSeconds(o.runs, [&] { setup = std::make_unique<TransferSetup>(base.neutral, bl, target, tl, vs); }));
+    std::vector<Points> poses;
+    t[threads].push_back(medianSeconds(o.runs, [&] { poses = transferPoses(*setup, base); }));
+    t[threads].push_back(medianSeconds(1, [&] { TransferSetup r(base.neutral, bl, target, tl, Settings{}); }));
+  }
+  setThreadCount(0);
+  const char* stages[] = {"setup vertex", "transfer all 53 poses", "setup registration"};
+  for (size_t i = 0; i < 3; ++i) {
+    pr.row((std::string(stages[i]) + ", 1 thread").c_str(), n, t[1][i]);
+    pr.row((std::string(stages[i]) + ", 2 threads").c_str(), n, t[2][i], fmt("speedup %.2fx", t[1][i] / t[2][i]));
+  }
+}
+
+// The app's timeline: one frame of the target from transferred poses.
+void benchFrameEval(const Options& o) {
+  const BaseModel base = loadBaseObjFolder(o.shared + "/base/neutral.obj", o.shared + "/base/shapes");
+  const Landmarks bl = readLandmarks(o.shared + "/base/landmarks.json", base.neutral);
+  // A ~45k face: the ICT base itself midpoint-subdivided, as a target.
+  const Mesh target = refine(base.neutral, 'm').mesh;
+  Printer pr{"ict", "ict:m"};
+  Settings vs;
+  vs.method = Method::Vertex;
+  const TransferSetup setup(base.neutral, bl, target, bl, vs);
+  const std::vector<Points> poses = transferPoses(setup, base);
+  Points out;
+  for (int active : {3, 53}) {
+    std::vector<double> w(poses.size(), 0.0);
+    for (int k = 0; k < active; ++k) w[k] = 0.3 + 0.01 * k;
+    const double t = medianSeconds(201, [&] { evaluateFrame(target.positions, poses, w, out); });
+    pr.row(active == 3 ? "evaluate 1 frame, 3 poses active" : "evaluate 1 frame, all 53 active", target.vertexCount(),
+           t, fmt("%.2f ms (target <= 5 ms)", 1e3 * t));
+  }
+  // Without precomputed poses: the base frame mapped by the sparse product.
+  Points disp(base.neutral.vertexCount(), Vec3::Zero());
+  const double t = medianSeconds(201, [&] {
+    std::fill(disp.begin(), disp.end(), Vec3::Zero());
+    for (size_t i = 0; i < base.poses.size(); ++i)
+      for (size_t v = 0; v < disp.size(); ++v) disp[v] += 0.3 * base.poses[i].displacement[v];
+    out = setup.transferDisplacement(disp);
+  });
+  pr.row("evaluate 1 frame, base sum + product", target.vertexCount(), t, fmt("%.2f ms, all 53 active", 1e3 * t));
+}
+
+// Runs fn in a child process so its peak memory is its own.
+void inChild(const std::function<void()>& fn) {
   std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    int rc = 0;
+    try {
+      fn();
+    } catch (const std::exception& e) {
+      std::printf("facetransfer_bench: %s\n", e.what());
+      rc = 1;
+    }
+    std::fflush(stdout);
+    _exit(rc);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) std::printf("(child for this row failed, status %d)\n", status);
+}
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string shared = "../shared/data/ict";
-  int levels = 2, runs = 3;
+  Options o;
+  std::string writeSpec, writeDir;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--shared") && i + 1 < argc) shared = argv[++i];
-    else if (!std::strcmp(argv[i], "--levels") && i + 1 < argc) levels = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::atoi(argv[++i]);
+    const std::string a = argv[i];
+    const bool more = i + 1 < argc;
+    if (a == "--shared" && more) o.shared = argv[++i];
+    else if (a == "--runs" && more) o.runs = std::atoi(argv[++i]);
+    else if (a == "--targets" && more) o.targets = split(argv[++i]);
+    else if (a == "--base" && more) o.base = argv[++i];
+    else if (a == "--exact-max" && more) o.exactMax = std::strtoul(argv[++i], nullptr, 10);
+    else if (a == "--registration-max" && more) o.registrationMax = std::strtoul(argv[++i], nullptr, 10);
+    else if (a == "--threads" && more) o.threads = argv[++i];
+    else if (a == "--frame-eval") o.frameEval = true;
+    else if (a == "--write-target" && i + 2 < argc) writeSpec = argv[++i], writeDir = argv[++i];
     else {
-      std::printf("usage: facetransfer_bench [--shared DIR] [--levels N] [--runs K]\n");
+      std::printf(
+          "usage: facetransfer_bench [--shared DIR] [--runs K] [--targets remesh,dense,dense:m,...]\n"
+          "         [--base ict|ict:ss] [--exact-max N] [--registration-max N] [--threads SPEC]\n"
+          "         [--frame-eval] [--write-target SPEC DIR]\n"
+          "  a target SPEC is remesh|dense|moved, refined by ':' then m (midpoint, x4) and s (sqrt3, x3)\n"
+          "  an empty --targets \"\" skips the per-size rows\n");
       return 2;
     }
   }
-  if (!fs::exists(shared + "/base/neutral.obj")) {
-    std::printf("facetransfer_bench: %s not found (needs ../shared/data/ict)\n", shared.c_str());
+  if (!fs::exists(o.shared + "/base/neutral.obj")) {
+    std::printf("facetransfer_bench: %s not found (needs ../shared/data/ict)\n", o.shared.c_str());
     return 1;
   }
-  std::printf("| %-28s | %9s | %10s | %8s | notes\n", "stage", "vertices", "median s", "peak MB");
-  std::printf("|%s|%s|%s|%s|------\n", std::string(30, '-').c_str(), std::string(11, '-').c_str(),
-              std::string(12, '-').c_str(), std::string(10, '-').c_str());
-  BaseModel base;
-  const double tLoad = medianSeconds(runs, [&] {
-    base = loadBaseObjFolder(shared + "/base/neutral.obj", shared + "/base/shapes");
-  });
-  row("load base (54 OBJ)", base.neutral.vertexCount(), tLoad);
-  const Landmarks bl = readLandmarks(shared + "/base/landmarks.json", base.neutral);
-
-  Mesh target = readMesh(shared + "/targets/dev_remesh_id/neutral.obj");
-  const Landmarks tl = readLandmarks(shared + "/targets/dev_remesh_id/landmarks.json", target);
-  const std::string tmp = (fs::temp_directory_path() / "facetransfer_bench").string();
-  fs::create_directories(tmp);
-
-  for (int level = 0; level <= levels; ++level) {
-    if (level > 0) target = subdivide(target);
-    const size_t n = target.vertexCount();
-    const Triangulation tt = triangulate(target);
-    const std::vector<int> src(tl.vertex.begin(), tl.vertex.end());
-    Regions exact, dj;
-    const int exactRuns = n > 100000 ? 1 : runs;
-    const double tExact = medianSeconds(exactRuns, [&] { exact = exactGeodesicRegions(target.positions, tt.tris, src); });
-    const double tDj = medianSeconds(runs, [&] {
-      dj = dijkstraRegions(target.positions, vertexAdjacency(n, tt.tris), src);
-    });
-    Regions fm;
-    const double tFm = medianSeconds(runs, [&] { fm = fastMarchingRegions(target.positions, tt.tris, src); });
-    size_t same = 0, sameFm = 0;
-    for (size_t v = 0; v < n; ++v) same += exact.label[v] == dj.label[v], sameFm += exact.label[v] == fm.label[v];
-    char buf[128];
-    row("regions exact (CGAL)", n, tExact, "reference");
-    std::snprintf(buf, sizeof buf, "agreement with exact %.2f%%", 100.0 * same / n);
-    row("regions dijkstra", n, tDj, buf);
-    std::snprintf(buf, sizeof buf, "agreement with exact %.2f%%", 100.0 * sameFm / n);
-    row("regions fast marching", n, tFm, buf);
-
-    for (GeodesicAlgorithm g : {GeodesicAlgorithm::FastMarching, GeodesicAlgorithm::Exact}) {
-      Settings s;
-      s.geodesic = g;
-      std::unique_ptr<TransferSetup> setup;
-      const double tSetup = medianSeconds(g == GeodesicAlgorithm::Exact ? exactRuns : runs, [&] {
-        setup = std::make_unique<TransferSetup>(base.neutral, bl, target, tl, s);
-      });
-      row(g == GeodesicAlgorithm::Exact ? "setup (exact regions+match)" : "setup (fmm regions+match)", n, tSetup);
-      if (g == GeodesicAlgorithm::Exact) continue;
-      std::vector<Points> poses;
-      const double tPoses = medianSeconds(runs, [&] { poses = transferPoses(*setup, base); });
-      row("transfer all 53 poses", n, tPoses);
-      // A 1000-frame weight animation: three poses overlapping at a time.
-      Points frame;
-      double checksum = 0;
-      std::vector<double> w(poses.size(), 0.0);
-      const double tBake = medianSeconds(1, [&] {
-        for (int f = 0; f < 1000; ++f) {
-          std::fill(w.begin(), w.end(), 0.0);
-          for (int k = 0; k < 3; ++k) w[(f / 40 + k * 7) % w.size()] = 0.5 + 0.5 * std::sin(0.05 * f + k);
-          evaluateFrame(target.positions, poses, w, frame);
-          checksum += frame[f % n].x();
-        }
-      });
-      std::snprintf(buf, sizeof buf, "3 active poses per frame (checksum %.3g)", checksum);
-      row("bake 1000 frames", n, tBake, buf);
-      std::vector<std::string> names;
-      for (const auto& p : base.poses) names.push_back(p.name);
-      const double tGlb = medianSeconds(1, [&] {
-        writeGltf(tmp + "/bench.glb", target, target.positions, names, poses);
-      });
-      row("export .glb (53 targets)", n, tGlb);
-      ObjSequenceOptions o;
-      const double tSeq = medianSeconds(1, [&] {
-        writeObjSequence(tmp + "/seq", target, 100, [&](size_t f, Points& p) {
-          std::fill(w.begin(), w.end(), 0.0);
-          w[f % w.size()] = 1;
-          evaluateFrame(target.positions, poses, w, p);
-        }, o);
-      });
-      row("export OBJ sequence x100", n, tSeq);
-    }
-    if (n < 40000) {
-      // The thesis's brute-force scan against the per-region kd-tree.
-      const Triangulation bt = triangulate(base.neutral);
-      const Frame bf = baseFrame(base.neutral.positions, bl);
-      const Frame tf = targetFrame(target.positions, tl, base.neutral.positions, bl);
-      const Points bc = bf.toCommon(base.neutral.positions), tc = tf.toCommon(target.positions);
-      const std::vector<int> bsrc(bl.vertex.begin(), bl.vertex.end());
-      const Regions br = dijkstraRegions(bc, vertexAdjacency(bc.size(), bt.tris), bsrc);
-      const Regions tr = dijkstraRegions(tc, vertexAdjacency(tc.size(), tt.tris), src);
-      const double tTree = medianSeconds(runs, [&] {
-        matchVertices(bc, bt.tris, br, bsrc, tc, tr, src, MatchMode::Vertex);
-      });
-      const double tBrute = medianSeconds(1, [&] { matchVerticesBruteForce(bc, br, bsrc, tc, tr, src); });
-      row("match kd-tree (vertex)", n, tTree);
-      std::snprintf(buf, sizeof buf, "kd-tree is %.0fx faster", tBrute / tTree);
-      row("match brute force (thesis)", n, tBrute, buf);
-    }
+  if (!writeSpec.empty()) {
+    // A refined target on disk with its landmarks, for timing the CLI.
+    Landmarks lm;
+    std::string lmFile;
+    const Mesh m = makeTarget(o.shared, writeSpec, lm, lmFile);
+    fs::create_directories(writeDir);
+    writeObj(writeDir + "/neutral.obj", m, m.positions);
+    fs::copy_file(lmFile, writeDir + "/landmarks.json", fs::copy_options::overwrite_existing);
+    std::printf("%s: %zu vertices\n", writeDir.c_str(), m.vertexCount());
+    return 0;
   }
-  fs::remove_all(tmp);
+  o.tmp = (fs::temp_directory_path() / ("facetransfer_bench." + std::to_string(getpid()))).string();
+  fs::create_directories(o.tmp);
+  std::printf("| %-9s | %-10s | %8s | %-34s | %9s | %7s | notes\n", "base", "target", "vertices", "stage", "median s",
+              "peak MB");
+  std::printf("|-----------|------------|----------|------------------------------------|-----------|---------|------\n");
+  for (const auto& spec : o.targets) inChild([&] { benchTarget(o, spec); });
+  if (!o.threads.empty()) inChild([&] { benchThreads(o, o.threads); });
+  if (o.frameEval) inChild([&] { benchFrameEval(o); });
+  fs::remove_all(o.tmp);
   return 0;
 }
