@@ -49,22 +49,29 @@ Triangulation triangulate(const Mesh& mesh) {
 }
 
 Adjacency vertexAdjacency(size_t n, const std::vector<std::array<int, 3>>& tris) {
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(tris.size() * 6);
+  // Bucketed by vertex, then each short row sorted: one global sort of all
+  // 6 * triangles edge pairs was most of the landmark check on big meshes.
+  std::vector<int> start(n + 1, 0);
+  for (const auto& t : tris)
+    for (int v : t) start[v + 1] += 2;
+  for (size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  std::vector<int> all(start.back());
+  std::vector<int> fill(start.begin(), start.end() - 1);
   for (const auto& t : tris)
     for (int k = 0; k < 3; ++k) {
       const int a = t[k], b = t[(k + 1) % 3];
-      edges.emplace_back(a, b);
-      edges.emplace_back(b, a);
+      all[fill[a]++] = b;
+      all[fill[b]++] = a;
     }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   Adjacency adj;
   adj.start.assign(n + 1, 0);
-  for (const auto& e : edges) ++adj.start[e.first + 1];
-  for (size_t i = 0; i < n; ++i) adj.start[i + 1] += adj.start[i];
-  adj.nbr.resize(edges.size());
-  for (size_t i = 0; i < edges.size(); ++i) adj.nbr[i] = edges[i].second;  // edges are sorted by source
+  adj.nbr.reserve(all.size() / 2 + n);
+  for (size_t v = 0; v < n; ++v) {
+    const auto b = all.begin() + start[v], e = all.begin() + start[v + 1];
+    std::sort(b, e);
+    adj.nbr.insert(adj.nbr.end(), b, std::unique(b, e));
+    adj.start[v + 1] = static_cast<int>(adj.nbr.size());
+  }
   return adj;
 }
 
