@@ -22,8 +22,12 @@ public:
   /// Up to k nearest: ids and squared distances, nearest first.
   size_t nearest(const Vec3& q, size_t k, int* ids, double* d2) const {
     if (!tree_) return 0;
-    std::vector<uint32_t> idx(k);
-    const size_t found = tree_->knnSearch(q.data(), k, idx.data(), d2);
+    // No heap allocation for the usual few neighbours: matching asks once
+    // per target vertex, a million times on a big mesh.
+    uint32_t small[16];
+    std::vector<uint32_t> large(k > 16 ? k : 0);
+    uint32_t* idx = k > 16 ? large.data() : small;
+    const size_t found = tree_->knnSearch(q.data(), k, idx, d2);
     for (size_t i = 0; i < found; ++i) ids[i] = cloud_.ids[idx[i]];
     return found;
   }

@@ -6,6 +6,7 @@
 #include "kdtree.h"
 #include "parallel.h"
 
+#include <algorithm>
 #include <limits>
 
 namespace ft {
@@ -108,9 +109,16 @@ Correspondence matchVertices(const Points& base, const std::vector<std::array<in
     double best = std::numeric_limits<double>::infinity();
     c.vertex[v] = {ids[0], ids[0], ids[0]};
     c.weight[v] = {1, 0, 0};
+    // Neighbouring vertices share triangles; a triangle seen again cannot
+    // win (the test below is strict), so it is skipped.
+    int seen[64];
+    size_t seenCount = 0;
     for (size_t k = 0; k < found; ++k)
       for (int i = around.start[ids[k]]; i < around.start[ids[k] + 1]; ++i) {
-        const auto& t = baseTris[around.tri[i]];
+        const int ti = around.tri[i];
+        if (std::find(seen, seen + seenCount, ti) != seen + seenCount) continue;
+        if (seenCount < 64) seen[seenCount++] = ti;
+        const auto& t = baseTris[ti];
         const auto w = closestOnTriangle(p, base[t[0]], base[t[1]], base[t[2]]);
         const double d = (w[0] * base[t[0]] + w[1] * base[t[1]] + w[2] * base[t[2]] - p).squaredNorm();
         if (d < best) {
