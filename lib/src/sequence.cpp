@@ -27,13 +27,24 @@ WeightTrack sampleTimeline(const Timeline& t, const std::vector<std::string>& po
 
 void evaluateFrame(const Points& neutral, const std::vector<Points>& poses,
                    const std::vector<double>& weights, Points& out) {
-  out = neutral;
-  for (size_t i = 0; i < poses.size() && i < weights.size(); ++i) {
-    const double w = weights[i];
-    if (w == 0) continue;
-    const Points& d = poses[i];
-    for (size_t v = 0; v < out.size(); ++v) out[v] += w * d[v];
-  }
+  std::vector<size_t> active;
+  for (size_t i = 0; i < poses.size() && i < weights.size(); ++i)
+    if (weights[i] != 0) active.push_back(i);
+  out.resize(neutral.size());
+  // Block by block, every active pose while the block's output is still in
+  // cache: one pass over memory instead of one per pose, and the blocks on
+  // all threads. Each vertex sums in pose order, as a pose-by-pose pass did.
+  constexpr size_t kBlock = 2048;
+  const size_t n = neutral.size(), blocks = (n + kBlock - 1) / kBlock;
+  parallelFor(blocks, [&](size_t b) {
+    const size_t lo = b * kBlock, hi = std::min(n, lo + kBlock);
+    for (size_t v = lo; v < hi; ++v) out[v] = neutral[v];
+    for (size_t i : active) {
+      const double w = weights[i];
+      const Points& d = poses[i];
+      for (size_t v = lo; v < hi; ++v) out[v] += w * d[v];
+    }
+  }, n * (active.size() + 1) >= 200000 ? 1 : blocks);  // small frames: not worth a thread
 }
 
 std::vector<Points> transferPoses(const TransferSetup& setup, const BaseModel& base,
