@@ -51,16 +51,30 @@ double peakMB() {
 
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
+double cpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// Wall and CPU time (all threads) of the median run: on a machine
+// shared with other jobs, wall time also counts the time spent waiting for a
+// core, CPU time does not.
+struct Timing {
+  double wall = 0, cpu = 0;
+  operator double() const { return wall; }
+};
+
 template <class Fn>
-double medianSeconds(int runs, Fn&& fn) {
-  std::vector<double> t;
+Timing medianSeconds(int runs, Fn&& fn) {
+  std::vector<std::pair<double, double>> t;
   for (int r = 0; r < std::max(1, runs); ++r) {
-    const double a = now();
+    const double a = now(), c = cpuSeconds();
     fn();
-    t.push_back(now() - a);
+    t.emplace_back(now() - a, cpuSeconds() - c);
   }
   std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  return {t[t.size() / 2].first, t[t.size() / 2].second};
 }
 
 // A refined mesh and, for each vertex past the original ones, the original
@@ -178,20 +192,22 @@ struct Options {
   std::string tmp;
 };
 
-struct Printer {
-  std::string base, target;
-  void row(const char* stage, size_t n, double secs, const std::string& extra = "") const {
-    std::printf("| %-9s | %-10s | %8zu | %-34s | %9.3f | %7.0f | %s\n", base.c_str(), target.c_str(), n, stage, secs,
-                peakMB(), extra.c_str());
-    std::fflush(stdout);
-  }
-};
-
 std::string fmt(const char* f, double a, double b = 0) {
   char buf[160];
   std::snprintf(buf, sizeof buf, f, a, b);
   return buf;
 }
+
+struct Printer {
+  std::string base, target;
+  void row(const char* stage, size_t n, Timing t, const std::string& extra = "") const {
+    const std::string cpu = t.cpu > 0 ? fmt("%8.3f", t.cpu) : "       -";
+    std::printf("| %-9s | %-10s | %8zu | %-34s | %9.3f | %s | %7.0f | %s\n", base.c_str(), target.c_str(), n, stage,
+                t.wall, cpu.c_str(), peakMB(), extra.c_str());
+    std::fflush(stdout);
+  }
+};
+
 
 double agreement(const Regions& a, const Regions& b) {
   size_t same = 0;
@@ -218,7 +234,7 @@ BaseModel loadBaseTimed(const Options& o, const Printer& pr, Landmarks& bl) {
     }
   }
   BaseModel base;
-  const double t = medianSeconds(o.runs, [&] { base = loadBaseObjFolder(neutral, shapes); });
+  const Timing t = medianSeconds(o.runs, [&] { base = loadBaseObjFolder(neutral, shapes); });
   pr.row("load base (54 OBJ)", base.neutral.vertexCount(), t);
   return base;
 }
@@ -233,14 +249,14 @@ void benchTarget(const Options& o, const std::string& spec) {
     writeObj(o.tmp + "/target.obj", made, made.positions);
   }
   Mesh target;
-  const double tLoad = medianSeconds(o.runs, [&] { target = readMesh(o.tmp + "/target.obj"); });
+  const Timing tLoad = medianSeconds(o.runs, [&] { target = readMesh(o.tmp + "/target.obj"); });
   const size_t n = target.vertexCount();
   pr.row("load target OBJ", n, tLoad);
   const int heavyRuns = n > 150000 ? 1 : o.runs;  // one run of the slow stages on big meshes
 
   Frame bf, tf;
   Points bc, tc;
-  const double tNorm = medianSeconds(o.runs, [&] {
+  const Timing tNorm = medianSeconds(o.runs, [&] {
     bf = baseFrame(base.neutral.positions, bl);
     tf = targetFrame(target.positions, tl, base.neutral.positions, bl);
     bc = bf.toCommon(base.neutral.positions);
@@ -251,12 +267,12 @@ void benchTarget(const Options& o, const std::string& spec) {
   const Triangulation bt = triangulate(base.neutral), tt = triangulate(target);
   const std::vector<int> bsrc(bl.vertex.begin(), bl.vertex.end()), tsrc(tl.vertex.begin(), tl.vertex.end());
   Regions br, tr, tdj, tex;
-  const double tBr = medianSeconds(o.runs, [&] { br = fastMarchingRegions(bc, bt.tris, bsrc); });
+  const Timing tBr = medianSeconds(o.runs, [&] { br = fastMarchingRegions(bc, bt.tris, bsrc); });
   pr.row("regions base, fast marching", base.neutral.vertexCount(), tBr);
-  const double tTr = medianSeconds(o.runs, [&] { tr = fastMarchingRegions(tc, tt.tris, tsrc); });
-  const double tDj = medianSeconds(o.runs, [&] { tdj = dijkstraRegions(tc, vertexAdjacency(n, tt.tris), tsrc); });
+  const Timing tTr = medianSeconds(o.runs, [&] { tr = fastMarchingRegions(tc, tt.tris, tsrc); });
+  const Timing tDj = medianSeconds(o.runs, [&] { tdj = dijkstraRegions(tc, vertexAdjacency(n, tt.tris), tsrc); });
   if (n <= o.exactMax) {
-    const double tEx = medianSeconds(1, [&] { tex = exactGeodesicRegions(tc, tt.tris, tsrc); });
+    const Timing tEx = medianSeconds(1, [&] { tex = exactGeodesicRegions(tc, tt.tris, tsrc); });
     pr.row("regions target, CGAL exact", n, tEx, "reference, 1 run");
     pr.row("regions target, fast marching", n, tTr,
            fmt("%.2f%% equal to exact, %.0fx faster", agreement(tr, tex), tEx / tTr));
@@ -266,13 +282,13 @@ void benchTarget(const Options& o, const std::string& spec) {
     pr.row("regions target, dijkstra", n, tDj, fmt("%.2f%% equal to fast marching", agreement(tdj, tr)));
   }
 
-  const double tMatch = medianSeconds(heavyRuns, [&] {
+  const Timing tMatch = medianSeconds(heavyRuns, [&] {
     matchVertices(bc, bt.tris, br, bsrc, tc, tr, tsrc, MatchMode::Surface);
   });
   pr.row("matching, kd-tree (surface)", n, tMatch);
   if (n <= o.bruteMax) {
-    const double tTree = medianSeconds(o.runs, [&] { matchVertices(bc, bt.tris, br, bsrc, tc, tr, tsrc, MatchMode::Vertex); });
-    const double tBrute = medianSeconds(1, [&] { matchVerticesBruteForce(bc, br, bsrc, tc, tr, tsrc); });
+    const Timing tTree = medianSeconds(o.runs, [&] { matchVertices(bc, bt.tris, br, bsrc, tc, tr, tsrc, MatchMode::Vertex); });
+    const Timing tBrute = medianSeconds(1, [&] { matchVerticesBruteForce(bc, br, bsrc, tc, tr, tsrc); });
     pr.row("matching, kd-tree (vertex)", n, tTree);
     pr.row("matching, brute force (thesis)", n, tBrute, fmt("kd-tree is %.0fx faster", tBrute / tTree));
   }
@@ -280,25 +296,25 @@ void benchTarget(const Options& o, const std::string& spec) {
   Settings vs;
   vs.method = Method::Vertex;
   std::unique_ptr<TransferSetup> setup;
-  const double tVs = medianSeconds(heavyRuns, [&] { setup = std::make_unique<TransferSetup>(base.neutral, bl, target, tl, vs); });
+  const Timing tVs = medianSeconds(heavyRuns, [&] { setup = std::make_unique<TransferSetup>(base.neutral, bl, target, tl, vs); });
   pr.row("setup vertex (regions+matching)", n, tVs);
   if (n <= o.registrationMax) {
     std::unique_ptr<TransferSetup> reg;
-    const double tRs = medianSeconds(n > 50000 ? 1 : o.runs, [&] {
+    const Timing tRs = medianSeconds(n > 20000 ? 1 : o.runs, [&] {
       reg = std::make_unique<TransferSetup>(base.neutral, bl, target, tl, Settings{});
     });
     pr.row("setup registration (default)", n, tRs);
   }
 
   std::vector<Points> poses;
-  const double tPoses = medianSeconds(o.runs, [&] { poses = transferPoses(*setup, base); });
+  const Timing tPoses = medianSeconds(o.runs, [&] { poses = transferPoses(*setup, base); });
   pr.row("transfer all 53 poses", n, tPoses);
 
   // A 1000-frame weight animation: three poses overlapping at a time.
   Points frame;
   double checksum = 0;
   std::vector<double> w(poses.size(), 0.0);
-  const double tBake = medianSeconds(heavyRuns, [&] {
+  const Timing tBake = medianSeconds(heavyRuns, [&] {
     for (int f = 0; f < 1000; ++f) {
       std::fill(w.begin(), w.end(), 0.0);
       for (int k = 0; k < 3; ++k) w[(f / 40 + k * 7) % w.size()] = 0.5 + 0.5 * std::sin(0.05 * f + k);
@@ -310,11 +326,11 @@ void benchTarget(const Options& o, const std::string& spec) {
 
   std::vector<std::string> names;
   for (const auto& p : base.poses) names.push_back(p.name);
-  const double tGlb = medianSeconds(heavyRuns, [&] { writeGltf(o.tmp + "/bench.glb", target, target.positions, names, poses); });
+  const Timing tGlb = medianSeconds(heavyRuns, [&] { writeGltf(o.tmp + "/bench.glb", target, target.positions, names, poses); });
   pr.row("export .glb (53 morph targets)", n, tGlb, fmt("%.0f MB", fs::file_size(o.tmp + "/bench.glb") / 1e6));
   fs::remove(o.tmp + "/bench.glb");
   ObjSequenceOptions so;
-  const double tSeq = medianSeconds(1, [&] {
+  const Timing tSeq = medianSeconds(1, [&] {
     writeObjSequence(o.tmp + "/seq", target, 100, [&](size_t f, Points& p) {
       std::fill(w.begin(), w.end(), 0.0);
       w[f % w.size()] = 1;
@@ -323,7 +339,7 @@ void benchTarget(const Options& o, const std::string& spec) {
   });
   pr.row("export OBJ sequence x100", n, tSeq);
   fs::remove_all(o.tmp + "/seq");
-  pr.row("peak of the whole pipeline", n, 0, "maxrss of this size's process");
+  pr.row("peak of the whole pipeline", n, Timing{}, "maxrss of this size's process");
 }
 
 // The same stages on 1 and on 2 threads.
@@ -337,7 +353,7 @@ void benchThreads(const Options& o, const std::string& spec) {
   const size_t n = target.vertexCount();
   Settings vs;
   vs.method = Method::Vertex;
-  std::map<unsigned, std::vector<double>> t;
+  std::map<unsigned, std::vector<Timing>> t;
   for (unsigned threads : {1u, 2u}) {
     setThreadCount(threads);
     std::unique_ptr<TransferSetup> setup;
@@ -369,13 +385,13 @@ void benchFrameEval(const Options& o) {
   for (int active : {3, 53}) {
     std::vector<double> w(poses.size(), 0.0);
     for (int k = 0; k < active; ++k) w[k] = 0.3 + 0.01 * k;
-    const double t = medianSeconds(201, [&] { evaluateFrame(target.positions, poses, w, out); });
+    const Timing t = medianSeconds(201, [&] { evaluateFrame(target.positions, poses, w, out); });
     pr.row(active == 3 ? "evaluate 1 frame, 3 poses active" : "evaluate 1 frame, all 53 active", target.vertexCount(),
            t, fmt("%.2f ms (target <= 5 ms)", 1e3 * t));
   }
   // Without precomputed poses: the base frame mapped by the sparse product.
   Points disp(base.neutral.vertexCount(), Vec3::Zero());
-  const double t = medianSeconds(201, [&] {
+  const Timing t = medianSeconds(201, [&] {
     std::fill(disp.begin(), disp.end(), Vec3::Zero());
     for (size_t i = 0; i < base.poses.size(); ++i)
       for (size_t v = 0; v < disp.size(); ++v) disp[v] += 0.3 * base.poses[i].displacement[v];
@@ -456,9 +472,9 @@ int main(int argc, char** argv) {
   }
   o.tmp = (fs::temp_directory_path() / ("facetransfer_bench." + std::to_string(getpid()))).string();
   fs::create_directories(o.tmp);
-  std::printf("| %-9s | %-10s | %8s | %-34s | %9s | %7s | notes\n", "base", "target", "vertices", "stage", "median s",
-              "peak MB");
-  std::printf("|-----------|------------|----------|------------------------------------|-----------|---------|------\n");
+  std::printf("| %-9s | %-10s | %8s | %-34s | %9s | %8s | %7s | notes\n", "base", "target", "vertices", "stage",
+              "median s", "CPU s", "peak MB");
+  std::printf("|-----------|------------|----------|------------------------------------|-----------|----------|---------|------\n");
   for (const auto& spec : o.targets) inChild([&] { benchTarget(o, spec); });
   if (!o.threads.empty()) inChild([&] { benchThreads(o, o.threads); });
   if (o.frameEval) inChild([&] { benchFrameEval(o); });
