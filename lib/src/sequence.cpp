@@ -31,18 +31,23 @@ void evaluateFrame(const Points& neutral, const std::vector<Points>& poses,
   for (size_t i = 0; i < poses.size() && i < weights.size(); ++i)
     if (weights[i] != 0) active.push_back(i);
   out.resize(neutral.size());
-  // Block by block, every active pose while the block's output is still in
-  // cache: one pass over memory instead of one per pose, and the blocks on
-  // all threads. Each vertex sums in pose order, as a pose-by-pose pass did.
+  if (neutral.empty()) return;
+  // Memory-bound: flat doubles let the compiler vectorize what Eigen's
+  // 3-vectors leave scalar, and block by block every active pose is added
+  // while the block's output is still in cache. Each coordinate still sums
+  // in pose order (no FMA contraction without -mfma), so frames are unchanged.
+  static_assert(sizeof(Vec3) == 3 * sizeof(double), "Points must be flat xyz");
+  double* o = out.data()->data();
+  const double* base = neutral.data()->data();
   constexpr size_t kBlock = 2048;
   const size_t n = neutral.size(), blocks = (n + kBlock - 1) / kBlock;
   parallelFor(blocks, [&](size_t b) {
-    const size_t lo = b * kBlock, hi = std::min(n, lo + kBlock);
-    for (size_t v = lo; v < hi; ++v) out[v] = neutral[v];
+    const size_t lo = 3 * b * kBlock, hi = 3 * std::min(n, (b + 1) * kBlock);
+    std::copy(base + lo, base + hi, o + lo);
     for (size_t i : active) {
       const double w = weights[i];
-      const Points& d = poses[i];
-      for (size_t v = lo; v < hi; ++v) out[v] += w * d[v];
+      const double* d = poses[i].data()->data();
+      for (size_t j = lo; j < hi; ++j) o[j] += w * d[j];
     }
   }, n * (active.size() + 1) >= 200000 ? 1 : blocks);  // small frames: not worth a thread
 }
