@@ -10,3 +10,10 @@ add_test(NAME render.eval_heatmap
           ${CMAKE_CURRENT_SOURCE_DIR}/heatmap_test.sh $<TARGET_FILE:facetransfer> $<TARGET_FILE:ft_png_stats>
           ${CMAKE_SOURCE_DIR})
 set_tests_properties(render.eval_heatmap PROPERTIES LABELS gui TIMEOUT 600)
+if(FACETRANSFER_SANITIZE)
+  # The GL dispatch library (libglvnd's libOpenGL) keeps ~240 bytes it never
+  # frees at exit; LeakSanitizer would fail every render on that. Memory
+  # errors and UB are still caught here, and leak checks stay on elsewhere.
+  set_property(TEST render.eval_heatmap APPEND PROPERTY ENVIRONMENT
+    "ASAN_OPTIONS=detect_leaks=0:detect_stack_use_after_return=1:strict_string_checks=1")
+endif()
