@@ -25,14 +25,17 @@ lap "ctest"
 bash packaging/test-package.sh build
 lap "package"
 
-# The sanitized run: -O1 keeps the build short and the stacks readable.
+# The sanitized run: -O1 keeps the build short and the stacks readable. The
+# interop tests (Blender, glTF-Validator) are left out here: they time other
+# programs reading our files, ~160 s under ASan, while the CLI runs that write
+# those files are in cli_contract, which does run sanitized.
 # Leaks count as failures (LeakSanitizer is on by default with ASan).
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DFACETRANSFER_SANITIZE=ON -DFACETRANSFER_BUILD_GUI=OFF >/dev/null
 cmake --build build-asan -j2
 lap "asan build"
 (cd build-asan && ASAN_OPTIONS=detect_stack_use_after_return=1:strict_string_checks=1 \
-   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j2 --timeout 1800)
+   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j2 --timeout 1800 -LE interop)
 lap "asan ctest"
 
 bash fuzz/run.sh "${FT_FUZZ_SECONDS:-20}"
