@@ -28,12 +28,12 @@ add_library(ft_fuzz_core STATIC ${ft_fuzz_core_sources} tinygltf_impl.cpp
 target_include_directories(ft_fuzz_core PUBLIC ${CMAKE_SOURCE_DIR}/lib/include ${CMAKE_SOURCE_DIR}/app/gui)
 target_compile_options(ft_fuzz_core PRIVATE -Wall -Wextra PUBLIC ${FT_FUZZ_SANITIZE})
 get_target_property(ft_tinygltf_include TinyGLTF::TinyGLTF INTERFACE_INCLUDE_DIRECTORIES)
-target_include_directories(ft_fuzz_core SYSTEM PRIVATE ${ft_tinygltf_include})
+target_include_directories(ft_fuzz_core SYSTEM PRIVATE ${ft_tinygltf_include} ${CHOLMOD_INCLUDE_DIR})
 # In every file that sees tiny_gltf.h, or TinyGLTF's inline constructor
 # would still refer to the stb image functions.
 target_compile_definitions(ft_fuzz_core PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE)
 target_link_libraries(ft_fuzz_core
-  PUBLIC Eigen3::Eigen Threads::Threads
+  PUBLIC Eigen3::Eigen Threads::Threads ${CHOLMOD_LIBRARY}
   PRIVATE OpenMeshCore nanoflann::nanoflann nlohmann_json::nlohmann_json CGAL::CGAL)
 
 add_custom_target(fuzzers)
