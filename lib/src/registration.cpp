@@ -20,7 +20,6 @@
 #include <Eigen/Sparse>
 #include <Eigen/CholmodSupport>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 namespace ft {
@@ -160,9 +159,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   // Closest points both ways between the current fit X and the target, with
   // the matches that cross a seam, end on a boundary, face the wrong way or
   // lie far off (another part of the head) dropped.
-  double solveSeconds = 0, matchSeconds = 0;
   auto findMatches = [&](bool targetSide) {
-    const auto tM = std::chrono::steady_clock::now();
     if (targetSide) baseIndex.build(X);
     const Points xNormals = vertexNormals(X, btris);
     parallelFor(n, [&](size_t i) { bh[i] = targetIndex.closest(X[i], bSide[i], &xNormals[i], cosMax); }, 512);
@@ -185,7 +182,6 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
       if (bOk[i] && bh[i].dist2 > reject * reject) bOk[i] = 0;
     for (size_t j = 0; j < m; ++j)
       if (tOk[j] && th[j].dist2 > reject * reject) tOk[j] = 0;
-    matchSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - tM).count();
   };
 
   // Stage 1: one affine map for the whole base (12 unknowns), so that a face
@@ -237,7 +233,6 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     const double f = steps == 1 ? 1.0 : static_cast<double>(step) / (steps - 1);
     const double alpha = prm.stiffnessStart * std::pow(prm.stiffnessEnd / prm.stiffnessStart, f);
     const double beta = prm.landmarkWeight * std::pow(prm.stiffnessEnd / prm.stiffnessStart, prm.landmarkDecay * f);
-    const auto tA = std::chrono::steady_clock::now();
     std::vector<double> w(n, 1.0);
     for (int k : bIn.keyPoints) w[static_cast<size_t>(k)] += beta;
     const bool useBoundary = !targetBoundary.empty() && prm.boundaryWeight > 0;
@@ -249,7 +244,6 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     if (step == 0) solver.analyzePattern(H);
     solver.factorize(H);
     if (solver.info() != Eigen::Success) throw NumericalError("the registration system could not be factorized");
-    solveSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - tA).count();
 
     for (int it = 0; it < prm.iterationsPerStep; ++it) {
       report(progress, "registration", 0.2 + 0.8 * (step * prm.iterationsPerStep + it) / total);
@@ -270,10 +264,8 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
           const Vec3 goal = hit ? T[static_cast<size_t>(id)] : X[i];
           rhs.row(static_cast<Eigen::Index>(i)) += prm.boundaryWeight * (goal - B0[i]).transpose();
         }
-      const auto tS = std::chrono::steady_clock::now();
       const Eigen::MatrixXd U = solver.solve(rhs);
       for (size_t i = 0; i < n; ++i) X[i] = B0[i] + U.row(static_cast<Eigen::Index>(i)).transpose();
-      solveSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - tS).count();
     }
   }
 
@@ -281,21 +273,15 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   baseIndex.build(X);
   out.targetToBase.vertex.resize(m);
   out.targetToBase.weight.resize(m);
-  std::vector<double> res(m);
   parallelFor(m, [&](size_t j) {
     const auto r = static_cast<size_t>(rep[j]);
     SurfaceHit h = baseIndex.closest(T[j], tSide[j], &targetNormals[r], 0.0);
     if (h.tri < 0) h = baseIndex.closest(T[j], tSide[j]);
     out.targetToBase.vertex[j] = btris[static_cast<size_t>(h.tri)];
     out.targetToBase.weight[j] = h.bary;
-    res[j] = std::sqrt(h.dist2);
   }, 512);
-  double sum = 0;
-  for (double r : res) sum += r;
-  out.meanResidual = m ? sum / static_cast<double>(m) : 0;
   out.linear = linearPart(B0, X, bOk) * affineLinear;
   out.fittedBase = std::move(X);
-  out.seconds = {matchSeconds, solveSeconds};
   report(progress, "registration", 1.0);
   return out;
 }

@@ -67,8 +67,6 @@ struct Registration {
   /// (over the matched vertices): how the target is stretched relative to
   /// the base, beyond the landmarks' similarity.
   Eigen::Matrix3d linear = Eigen::Matrix3d::Identity();
-  double meanResidual = 0;       ///< mean target-to-fit distance at the end (common units)
-  std::array<double, 2> seconds{};  ///< time spent matching and solving
 };
 
 /// How base displacements are sized for the target.
