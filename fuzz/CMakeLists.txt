@@ -64,3 +64,4 @@ ft_fuzzer(gltf gltf_fuzzer.cpp SEEDS fuzz/seeds/*.gltf fuzz/seeds/*.glb tests/da
 ft_fuzzer(landmarks landmarks_fuzzer.cpp SEEDS data/demo/*/landmarks.json tests/data/bad/landmarks_*.json)
 ft_fuzzer(timeline timeline_fuzzer.cpp SEEDS data/demo-timeline.json tests/data/bad/timeline_*.json)
 ft_fuzzer(project project_fuzzer.cpp SEEDS data/demo.ftproj tests/data/bad/*.ftproj)
+ft_fuzzer(livelink livelink_fuzzer.cpp SEEDS tests/data/livelink_take.csv tests/data/bad/*.csv)

@@ -5,6 +5,7 @@
 #include "facetransfer/gltf_io.h"
 #include "facetransfer/io.h"
 #include "facetransfer/landmarks.h"
+#include "facetransfer/livelink.h"
 #include "facetransfer/timeline.h"
 #include "project_file.h"
 #include "test_support.h"
@@ -64,6 +65,8 @@ void readWith(const std::string& reader, const std::string& path) {
     (void)readLandmarks(path, mesh);
   } else if (reader == "timeline") {
     (void)readTimeline(path);
+  } else if (reader == "livelink") {
+    (void)readLiveLinkCsv(path);
   } else if (reader == "project") {
     (void)ftgui::parseProjectFile(slurp(path), path);
   } else {

@@ -205,3 +205,12 @@ pj(lambda d: d['target'].__setitem__('mesh', 42), 'project_mesh_not_string.ftpro
 pj(lambda d: d['timeline'].__setitem__('format', None), 'project_timeline_format.ftproj')
 pj(lambda d: d.__setitem__('format', 'facetransfer-project/2'), 'project_wrong_format.ftproj')
 write('project_garbage.ftproj', garbage)
+
+# --- Live Link Face CSV (readLiveLinkCsv)
+ll_head = 'Timecode,BlendShapeCount,EyeBlinkLeft,JawOpen\n'
+write('livelink_no_timecode.csv', 'Time,BlendShapeCount,EyeBlinkLeft\n0,1,0.5\n')
+write('livelink_short_row.csv', ll_head + '10:20:30:00.000,2,0.1,0.2\n10:20:30:01.000,2,0.1\n')
+write('livelink_not_a_number.csv', ll_head + '10:20:30:00.000,2,0.1,wide\n')
+write('livelink_frame_past_fps.csv', ll_head + '10:20:30:75.000,2,0.1,0.2\n')
+write('livelink_time_goes_back.csv', ll_head + '10:20:30:02.000,2,0.1,0.2\n10:20:30:01.000,2,0.1,0.2\n')
+write('livelink_garbage.csv', garbage)
