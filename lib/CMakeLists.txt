@@ -20,6 +20,7 @@ add_library(facetransfer_core STATIC
   src/regions.cpp
   src/regions_fmm.cpp
   src/registration.cpp
+  src/pieces.cpp
   src/registration_transfer.cpp
   src/sequence.cpp
   src/surface_index.cpp

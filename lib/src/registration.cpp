@@ -60,25 +60,6 @@ Vec3 hitNormal(const Points& normals, const std::array<int, 3>& t, const std::ar
   return len > 0 ? Vec3(n / len) : n;
 }
 
-// The affine map best taking `from` onto `to` over the selected vertices.
-Eigen::Matrix3d linearPart(const Points& from, const Points& to, const std::vector<char>& use) {
-  Vec3 cf = Vec3::Zero(), ct = Vec3::Zero();
-  double n = 0;
-  for (size_t i = 0; i < from.size(); ++i)
-    if (use[i]) cf += from[i], ct += to[i], n += 1;
-  if (n < 4) return Eigen::Matrix3d::Identity();
-  cf /= n, ct /= n;
-  Eigen::Matrix3d ff = Eigen::Matrix3d::Zero(), tf = Eigen::Matrix3d::Zero();
-  for (size_t i = 0; i < from.size(); ++i)
-    if (use[i]) {
-      const Vec3 a = from[i] - cf, b = to[i] - ct;
-      ff += a * a.transpose();
-      tf += b * a.transpose();
-    }
-  if (std::abs(ff.determinant()) < 1e-18) return Eigen::Matrix3d::Identity();
-  return tf * ff.inverse();
-}
-
 // L^T L with L the mean-value graph Laplacian (L x)_i = x_i - mean of its
 // neighbours: it penalizes changes of the displacement's slope rather than
 // the slope, so smooth differences of shape between two faces cost little and
@@ -152,6 +133,10 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   const size_t surfaceCount = static_cast<size_t>(std::count(targetOnSurface.begin(), targetOnSurface.end(), 1));
   const double targetWeight =
       prm.targetTermWeight * static_cast<double>(n) / static_cast<double>(std::max<size_t>(surfaceCount, 1));
+  // Only base vertices on the given triangles take part (a base's teeth or
+  // eyeballs are left out of the face's fit by passing the face's triangles).
+  std::vector<char> baseOnSurface(n, 0);
+  for (const auto& t : btris) baseOnSurface[t[0]] = baseOnSurface[t[1]] = baseOnSurface[t[2]] = 1;
   std::vector<SurfaceHit> bh(n), th(m);
   std::vector<char> bOk(n, 0), tOk(m, 0);
   double reject = 0;
@@ -168,7 +153,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     std::vector<double> bd;
     for (size_t i = 0; i < n; ++i) {
       const SurfaceHit& h = bh[i];
-      bOk[i] = h.tri >= 0 && !targetIndex.onBoundary(h) &&
+      bOk[i] = baseOnSurface[i] && h.tri >= 0 && !targetIndex.onBoundary(h) &&
                normalsAgree(xNormals[i], hitNormal(targetNormals, ttris[static_cast<size_t>(h.tri)], h.bary), cosMax);
       if (bOk[i]) bd.push_back(std::sqrt(h.dist2));
     }
@@ -280,7 +265,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     out.targetToBase.vertex[j] = btris[static_cast<size_t>(h.tri)];
     out.targetToBase.weight[j] = h.bary;
   }, 512);
-  out.linear = linearPart(B0, X, bOk) * affineLinear;
+  out.linear = affineFit(B0, X, bOk).linear * affineLinear;
   out.fittedBase = std::move(X);
   report(progress, "registration", 1.0);
   return out;

@@ -2,24 +2,33 @@
 // the correspondence, and its affine map makes the displacement shape-aware.
 #include "facetransfer/transfer.h"
 
+#include "pieces.h"
+#include "surface_index.h"
+
 #include <Eigen/SVD>
+#include <algorithm>
 
 namespace ft {
 
 void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangulation& tt,
-                                         const ProgressFn& pf) {
+                                         const Points& targetPositions, const ProgressFn& pf) {
   report(pf, "base regions", 0.0);
   baseRegions_ = geodesicRegions(baseCommon_, bt.tris, baseSources_, settings_.geodesic);
   report(pf, "target regions", 0.1);
   targetRegions_ = geodesicRegions(targetCommon_, tt.tris, targetSources_, settings_.geodesic);
 
+  // The fit only sees the pieces that carry the landmarks.
+  const PieceSplit basePieces = splitPieces(baseCommon_, bt.tris, baseKeyPoints_);
+  const PieceSplit targetPieces = splitPieces(targetCommon_, tt.tris, targetKeyPoints_);
+  const std::vector<std::array<int, 3>> baseFace = faceTriangles(basePieces, bt.tris);
+  const std::vector<std::array<int, 3>> targetFace = faceTriangles(targetPieces, tt.tris);
   RegistrationInput b, t;
   b.positions = &baseCommon_;
-  b.tris = &bt.tris;
+  b.tris = &baseFace;
   b.sides = seamSides(baseRegions_);
   b.keyPoints = baseKeyPoints_;
   t.positions = &targetCommon_;
-  t.tris = &tt.tris;
+  t.tris = &targetFace;
   t.sides = seamSides(targetRegions_);
   t.keyPoints = targetKeyPoints_;
   const ProgressFn inner = [&](const std::string& stage, double f) {
@@ -45,8 +54,89 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
       break;
   }
   eyelidFactor_.assign(targetCount_, 1.0);
+  carryPieces(basePieces, targetPieces, bt, tt, targetPositions);
 
   mapFromCorrespondence();
+}
+
+void TransferSetup::carryPieces(const PieceSplit& basePieces, const PieceSplit& targetPieces, const Triangulation& bt,
+                                const Triangulation& tt, const Points& targetPositions) {
+  const size_t m = targetCount_;
+  if (targetPieces.faceVertexCount() == m && basePieces.faceVertexCount() == baseCount_) return;
+  const double scale = (targetCommon_[static_cast<size_t>(targetKeyPoints_[14])] -
+                        targetCommon_[static_cast<size_t>(targetKeyPoints_[15])]).norm();
+  // Covered: on the face and under the fitted base. Lashes glued to a lid and
+  // a mouth socket the base lacks are on the face but not covered.
+  std::vector<char> covered(m, 0);
+  for (size_t v = 0; v < m; ++v) {
+    if (!targetPieces.onFace(v)) continue;
+    const auto& tri = correspondence_.vertex[v];
+    const auto& w = correspondence_.weight[v];
+    const Vec3 fitted = w[0] * fittedBase_[static_cast<size_t>(tri[0])] + w[1] * fittedBase_[static_cast<size_t>(tri[1])] +
+                        w[2] * fittedBase_[static_cast<size_t>(tri[2])];
+    covered[v] = (fitted - targetCommon_[v]).norm() < 0.01 * scale;
+  }
+  // Glued on: welded to the face only through copies of its vertices (a lash
+  // strip on a lid). Where the base does not reach, such a piece follows the
+  // covered vertex nearest along the surface, its root. (The face's own
+  // uncovered parts keep their closest base point, which measures better.)
+  const PieceSplit ownPieces = splitPieces(targetCommon_, tt.tris, targetKeyPoints_, false);
+  const std::vector<int> rep = coincidentRepresentatives(targetCommon_);
+  const std::vector<int> anchor = nearestCoveredAlongSurface(targetCommon_, faceTriangles(targetPieces, tt.tris), rep, covered);
+  std::vector<double> share(m, 0.0);
+  size_t attached = 0;
+  for (size_t v = 0; v < m; ++v)
+    if (targetPieces.onFace(v) && !ownPieces.onFace(v) && !covered[v] && anchor[v] >= 0) {
+      const auto a = static_cast<size_t>(anchor[v]);
+      correspondence_.vertex[v] = correspondence_.vertex[a];
+      correspondence_.weight[v] = correspondence_.weight[a];
+      ++attached;
+    }
+
+  // Pieces the base has too take their motion by closest point, the base's
+  // pieces placed by the affine map that fits its face onto the target's.
+  std::vector<char> carried(m, 0);
+  std::vector<std::array<int, 3>> baseOff;
+  for (const auto& tri : bt.tris)
+    if (basePieces.piece[static_cast<size_t>(tri[0])] >= 0 && !basePieces.onFace(static_cast<size_t>(tri[0])))
+      baseOff.push_back(tri);
+  size_t byBase = 0;
+  if (!baseOff.empty()) {
+    std::vector<char> use(baseCount_, 0);
+    for (size_t i = 0; i < baseCount_; ++i) use[i] = basePieces.onFace(i);
+    const AffineMap fit = affineFit(baseCommon_, fittedBase_, use);
+    Points placed(baseCount_);
+    for (size_t i = 0; i < baseCount_; ++i) placed[i] = fit.linear * baseCommon_[i] + fit.shift;
+    SurfaceIndex index(baseOff, {}, baseCount_);
+    index.build(placed);
+    for (size_t v = 0; v < m; ++v) {
+      if (targetPieces.piece[v] < 0 || targetPieces.onFace(v)) continue;
+      const SurfaceHit h = index.closest(targetCommon_[v], NoSide);
+      if (h.tri < 0 || h.dist2 > 0.02 * 0.02 * scale * scale) continue;
+      correspondence_.vertex[v] = baseOff[static_cast<size_t>(h.tri)];
+      correspondence_.weight[v] = h.bary;
+      carried[v] = 1;
+      ++byBase;
+    }
+  }
+  for (size_t v = 0; v < m; ++v)
+    if (targetPieces.piece[v] >= 0 && !targetPieces.onFace(v) && !carried[v]) share[v] = 1;
+
+  // The rest moves with the skull or the jaw, in the target's own units.
+  const auto at = [&](int k) { return targetPositions[static_cast<size_t>(targetKeyPoints_[static_cast<size_t>(k)])]; };
+  const Vec3 forehead = at(14), chin = at(15);
+  const double ownScale = (forehead - chin).norm();
+  auto rig = std::make_shared<RigidFollow>(targetPositions, (forehead - chin) / ownScale,
+                                           0.5 * (at(lm::UpperLip) + at(lm::LowerLip)), chin, ownScale, covered,
+                                           targetPieces, share);
+  rigidShare_ = std::move(share);
+  const size_t extraPieces = static_cast<size_t>(
+      std::count(targetPieces.face.begin(), targetPieces.face.end(), 0));
+  warnings_.push_back(targetName_ + ": " + std::to_string(extraPieces) + " piece(s) besides the face; " +
+                      std::to_string(attached) + " vertices of glued-on pieces follow their root on the face (lashes), " +
+                      std::to_string(byBase) + " take a base piece's motion, " + std::to_string(rig->vertexCount()) +
+                      " move rigidly (" + std::to_string(rig->jawVertices()) + " with the jaw, the rest with the skull)");
+  if (!rig->empty()) rigid_ = std::move(rig);
 }
 
 }  // namespace ft

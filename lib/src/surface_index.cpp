@@ -104,6 +104,27 @@ std::vector<std::array<int, 3>> weldedAndOriented(const std::vector<std::array<i
   return t;
 }
 
+AffineMap affineFit(const Points& from, const Points& to, const std::vector<char>& use) {
+  Vec3 cf = Vec3::Zero(), ct = Vec3::Zero();
+  double n = 0;
+  for (size_t i = 0; i < from.size(); ++i)
+    if (use[i]) cf += from[i], ct += to[i], n += 1;
+  AffineMap out;
+  if (n < 4) return out;
+  cf /= n, ct /= n;
+  Eigen::Matrix3d ff = Eigen::Matrix3d::Zero(), tf = Eigen::Matrix3d::Zero();
+  for (size_t i = 0; i < from.size(); ++i)
+    if (use[i]) {
+      const Vec3 a = from[i] - cf, b = to[i] - ct;
+      ff += a * a.transpose();
+      tf += b * a.transpose();
+    }
+  if (std::abs(ff.determinant()) < 1e-18) return out;
+  out.linear = tf * ff.inverse();
+  out.shift = ct - out.linear * cf;
+  return out;
+}
+
 SurfaceIndex::SurfaceIndex(const std::vector<std::array<int, 3>>& tris, std::vector<signed char> sides,
                            size_t vertexCount)
     : tris_(&tris), sides_(std::move(sides)), around_(vertexTriangles(vertexCount, tris)),

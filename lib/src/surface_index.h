@@ -31,6 +31,16 @@ std::vector<int> coincidentRepresentatives(const Points& positions);
 std::vector<std::array<int, 3>> weldedAndOriented(const std::vector<std::array<int, 3>>& tris,
                                                   const std::vector<int>& representative);
 
+/// x -> linear x + shift.
+struct AffineMap {
+  Eigen::Matrix3d linear = Eigen::Matrix3d::Identity();
+  Vec3 shift = Vec3::Zero();
+};
+
+/// The affine map best taking `from` onto `to` over the vertices with use[i]
+/// (the identity when they are too few or flat).
+AffineMap affineFit(const Points& from, const Points& to, const std::vector<char>& use);
+
 struct SurfaceHit {
   int tri = -1;
   std::array<double, 3> bary{1, 0, 0};

@@ -6,6 +6,7 @@
 
 #include "facetransfer/error.h"
 #include "parallel.h"
+#include "pieces.h"
 
 #include <cmath>
 
@@ -41,7 +42,8 @@ void noteDegenerate(std::vector<std::string>& warnings, const Mesh& m, const Tri
 
 TransferSetup::TransferSetup(const Mesh& base, const Landmarks& bl, const Mesh& target,
                              const Landmarks& tl, const Settings& settings, const ProgressFn& progress)
-    : settings_(settings), baseCount_(base.vertexCount()), targetCount_(target.vertexCount()) {
+    : settings_(settings), baseCount_(base.vertexCount()), targetCount_(target.vertexCount()),
+      targetName_(target.name) {
   validateLandmarks(bl, base, base.name);
   validateLandmarks(tl, target, target.name);
   report(progress, "normalize", 0.0);
@@ -65,7 +67,7 @@ TransferSetup::TransferSetup(const Mesh& base, const Landmarks& bl, const Mesh& 
   switch (settings.method) {
     case Method::Vertex: buildVertexMap(bt, tt, progress); break;
     case Method::Cluster: buildClusterMap(tt, progress); break;
-    case Method::Registration: buildRegistrationMap(bt, tt, progress); break;
+    case Method::Registration: buildRegistrationMap(bt, tt, target.positions, progress); break;
   }
   if (settings.smoothDepth > 0) applySmoothing(tt);
   report(progress, "setup", 1.0);
@@ -75,10 +77,11 @@ void TransferSetup::mapFromCorrespondence() {
   std::vector<Eigen::Triplet<double>> trip;
   trip.reserve(targetCount_ * 3);
   for (size_t v = 0; v < targetCount_; ++v)
-    for (int k = 0; k < 3; ++k)
-      if (correspondence_.weight[v][k] != 0)
-        trip.emplace_back(static_cast<int>(v), correspondence_.vertex[v][k],
-                          correspondence_.weight[v][k] * eyelidFactor_[v]);
+    for (int k = 0; k < 3; ++k) {
+      const double keep = eyelidFactor_[v] * (v < rigidShare_.size() ? 1.0 - rigidShare_[v] : 1.0);
+      if (correspondence_.weight[v][k] != 0 && keep != 0)
+        trip.emplace_back(static_cast<int>(v), correspondence_.vertex[v][k], correspondence_.weight[v][k] * keep);
+    }
   map_.resize(static_cast<Eigen::Index>(targetCount_), static_cast<Eigen::Index>(baseCount_));
   map_.setFromTriplets(trip.begin(), trip.end());
 }
@@ -94,6 +97,7 @@ Points TransferSetup::transferDisplacement(const Points& baseDisplacement) const
       d += it.value() * baseDisplacement[static_cast<size_t>(it.col())];
     out[v] = baseToTarget_ * d;
   }, 4096);
+  if (rigid_) rigid_->apply(out);
   return out;
 }
 

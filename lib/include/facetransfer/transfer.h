@@ -16,6 +16,9 @@
 
 namespace ft {
 
+class RigidFollow;
+struct PieceSplit;
+
 enum class Method {
   Vertex,   ///< METHOD.md §4, vertex-based transfer (the main method)
   Cluster,  ///< METHOD.md §3, weighted clusters
@@ -78,7 +81,11 @@ public:
 private:
   void buildVertexMap(const Triangulation& bt, const Triangulation& tt, const ProgressFn& pf);
   void buildClusterMap(const Triangulation& tt, const ProgressFn& pf);
-  void buildRegistrationMap(const Triangulation& bt, const Triangulation& tt, const ProgressFn& pf);
+  void buildRegistrationMap(const Triangulation& bt, const Triangulation& tt, const Points& targetPositions,
+                            const ProgressFn& pf);
+  /// Target vertices off the face the base covers (issue 6, pieces.h).
+  void carryPieces(const PieceSplit& basePieces, const PieceSplit& targetPieces, const Triangulation& bt,
+                   const Triangulation& tt, const Points& targetPositions);
   void applySmoothing(const Triangulation& tt);
   /// map_ from correspondence_, each row scaled by eyelidFactor_.
   void mapFromCorrespondence();
@@ -96,6 +103,12 @@ private:
   Points fittedBase_;
   Eigen::Matrix3d baseToTarget_;  ///< common-frame displacement -> target units
   std::vector<std::string> warnings_;
+  std::string targetName_;
+  /// Registration only: skull and jaw motion for the pieces no base surface
+  /// carries (teeth, eyeballs...): each target vertex's share of it, the
+  /// rest being its map_ row (scaled by 1 - share).
+  std::shared_ptr<const RigidFollow> rigid_;
+  std::vector<double> rigidShare_;
 };
 
 }  // namespace ft
