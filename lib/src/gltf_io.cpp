@@ -127,6 +127,10 @@ void checkGlbLayout(const unsigned char* b, size_t size, const std::string& path
   if (length > size)
     throw InputError(path, "GLB: the header gives a length of " + std::to_string(length) +
                                " bytes, but the file has only " + str(size));
+  // Below 20 the bounds below would wrap around (fuzz_gltf found this).
+  if (length < 20)
+    throw InputError(path, "GLB: the header gives a length of " + std::to_string(length) +
+                               " bytes, less than the 20 bytes of the headers themselves");
   if (jsonType != 0x4E4F534Au) throw InputError(path, "GLB: the first chunk is not JSON");
   if (jsonLength == 0 || jsonLength > length - 20)
     throw InputError(path, "GLB: JSON chunk length " + std::to_string(jsonLength) + " runs past the end of the data (" +

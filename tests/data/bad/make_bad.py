@@ -130,6 +130,9 @@ write('glb_bin_chunk_longer_than_file.glb', glb(m, b, bin_length=len(b) + 8))
 m, b = triangle()
 write('glb_bin_chunk_4gb.glb', glb(m, b, bin_length=0xFFFFFFF0))
 write('glb_length_longer_than_file.glb', glb(m, b, total=100000))
+# Found by fuzz_gltf: a total length below the headers' 20 bytes wrapped the
+# chunk bounds around and the BIN chunk header was read past the data.
+write('glb_length_below_header.glb', glb(m, b, total=11))
 write('gltf_accessor_count_beyond_buffer.gltf', gltf(*triangle(count=1000000000)))
 write('gltf_buffer_bytelength_wrong.gltf', gltf(*triangle(byte_length=1000000000)))
 write('gltf_index_out_of_range.gltf', gltf(*triangle(idx_values=(0, 1, 99))))
