@@ -28,7 +28,11 @@ Eigen::Matrix3d shapeAwareMotion(const Eigen::Matrix3d& M, double deadZone, doub
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::Vector3d sv = svd.singularValues();
   if (!(sv.minCoeff() > 0)) return M;
-  const double scale = std::cbrt(sv.prod());
+  // The face's size is its middle axis: a stretch along one axis (a longer
+  // face) must not make the whole face count as a larger one. With the
+  // geometric mean, 1.2x in y alone read as 1.06x everywhere plus a smaller
+  // stretch, and a remeshed identity stretched so scored 0.097 for 0.069.
+  const double scale = sv[1];
   const double unit = nearestUnitRatio(scale);
   Eigen::Vector3d kept;
   for (int k = 0; k < 3; ++k) {

@@ -87,6 +87,17 @@ TEST(ShapeAwareMotion, ClearStretchesAreCarriedOverWhole) {
   EXPECT_NEAR(shapeAwareMotion(half)(1, 1), 1.045, 1e-9);
 }
 
+TEST(ShapeAwareMotion, OneLongAxisDoesNotMakeTheWholeFaceLarger) {
+  // dev_remesh_id stretched 1.2x in y: the fit sees 1.29 along y and a few
+  // percent of identity on the others. The face is still "the same size":
+  // only y is carried over (a size from all three axes, 1.11, scaled x and z
+  // by 8-10% as well).
+  const Eigen::Matrix3d R = rotation(15, -20);
+  const Eigen::Matrix3d M = R * Eigen::Vector3d(1.037, 1.287, 1.022).asDiagonal() * R.transpose();
+  const Eigen::Matrix3d want = R * Eigen::Vector3d(1.0, 1.287, 1.0).asDiagonal() * R.transpose();
+  EXPECT_TRUE(shapeAwareMotion(M).isApprox(want, 1e-9)) << shapeAwareMotion(M);
+}
+
 TEST(ShapeAwareMotion, AScaleThatIsNoUnitRatioIsKept) {
   const Eigen::Matrix3d M = 7.3 * Eigen::Matrix3d::Identity();
   EXPECT_TRUE(shapeAwareMotion(M).isApprox(M, 1e-9));

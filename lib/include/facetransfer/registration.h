@@ -78,7 +78,8 @@ enum class MotionScale {
 
 /// The linear map carrying a base displacement into the target, from the
 /// fitted map M (target units per base unit, rotation included).
-/// A face is "the same size" when M's scale is within 10% of a common unit
+/// A face is "the same size" when M's scale (its middle singular value, so
+/// that one stretched axis does not count as size) is within 10% of a common unit
 /// ratio (1, 10, 100, 1000, 2.54 and their inverses...): it then gets the base's
 /// motion in that unit, since two adult heads that differ by a few percent
 /// move their skin by about the same amount (ICT's identity-independent
