@@ -134,8 +134,10 @@ LoadedPair loadPair(const PairArgs& a, InputGuard& guard, bool posesRequired = t
   const Landmarks bl = readLandmarks(a.baseLandmarks, lp.base.neutral);
   const Landmarks tl = readLandmarks(a.targetLandmarks, lp.target);
   lp.setup = std::make_unique<TransferSetup>(lp.base.neutral, bl, lp.target, tl, a.settings(), progress);
-  if (!quiet)
+  if (!quiet) {
     for (const auto& w : lp.setup->warnings()) std::fprintf(stderr, "[facetransfer] warning: %s\n", w.c_str());
+    for (const auto& n : lp.setup->notes()) std::fprintf(stderr, "[facetransfer] note: %s\n", n.c_str());
+  }
   return lp;
 }
 

@@ -132,7 +132,7 @@ void TransferSetup::carryPieces(const PieceSplit& basePieces, const PieceSplit& 
   rigidShare_ = std::move(share);
   const size_t extraPieces = static_cast<size_t>(
       std::count(targetPieces.face.begin(), targetPieces.face.end(), 0));
-  warnings_.push_back(targetName_ + ": " + std::to_string(extraPieces) + " piece(s) besides the face; " +
+  notes_.push_back(targetName_ + ": " + std::to_string(extraPieces) + " piece(s) besides the face; " +
                       std::to_string(attached) + " vertices of glued-on pieces follow their root on the face (lashes), " +
                       std::to_string(byBase) + " take a base piece's motion, " + std::to_string(rig->vertexCount()) +
                       " move rigidly (" + std::to_string(rig->jawVertices()) + " with the jaw, the rest with the skull)");

@@ -144,7 +144,7 @@ TEST(Pieces, ExtraPiecesLeaveTheFaceTransferAlone) {
   }
   EXPECT_LT(worst, 0.01 * largest);
   bool noted = false;
-  for (const auto& n : s.warnings()) noted |= n.find("piece(s) besides the face") != std::string::npos;
+  for (const auto& n : s.notes()) noted |= n.find("piece(s) besides the face") != std::string::npos;
   EXPECT_TRUE(noted) << "the setup tells the user how the pieces were handled";
 }
 

@@ -75,8 +75,11 @@ public:
   const Settings& settings() const { return settings_; }
   /// Per-target-vertex eyelid magnitude factor (1 outside the lid regions).
   const std::vector<double>& eyelidFactor() const { return eyelidFactor_; }
-  /// Notes for the user (degenerate faces skipped, ...).
+  /// Things the user should check (degenerate faces skipped, ...).
   const std::vector<std::string>& warnings() const { return warnings_; }
+  /// What the setup did that the user may want to know (how extra pieces
+  /// such as teeth and eyeballs are moved).
+  const std::vector<std::string>& notes() const { return notes_; }
 
 private:
   void buildVertexMap(const Triangulation& bt, const Triangulation& tt, const ProgressFn& pf);
@@ -102,7 +105,7 @@ private:
   Eigen::SparseMatrix<double, Eigen::RowMajor> map_;
   Points fittedBase_;
   Eigen::Matrix3d baseToTarget_;  ///< common-frame displacement -> target units
-  std::vector<std::string> warnings_;
+  std::vector<std::string> warnings_, notes_;
   std::string targetName_;
   /// Registration only: skull and jaw motion for the pieces no base surface
   /// carries (teeth, eyeballs...): each target vertex's share of it, the
