@@ -65,7 +65,9 @@ Rigid kabsch(const Points& p, const std::vector<int>& ids, const Points& d, cons
 // or pulls the lip corners moves some of the skull's anchors, but not the
 // skull. Iteratively reweighted (Cauchy weights of scale sigma), once from
 // "no motion" and once from the plain least-squares fit; the lower robust
-// cost wins.
+// cost wins. A small sigma (0.2% of the face length) picks the agreeing
+// anchors sharply: on the full ICT head, 0.5% left the lower teeth moving
+// 1.4 mm in a smile and the eyeballs 0.1 mm, against 1.2 and 0.05 mm.
 Rigid robustRigid(const Points& p, const std::vector<int>& ids, const Points& d, double sigma) {
   if (ids.size() < 3) return {};
   std::vector<double> w(ids.size(), 1.0);
@@ -191,7 +193,7 @@ std::vector<int> nearestCoveredAlongSurface(const Points& x, const std::vector<s
 
 RigidFollow::RigidFollow(const Points& neutral, const Vec3& up, const Vec3& mouth, const Vec3& chin, double scale,
                          const std::vector<char>& covered, const PieceSplit& pieces, const std::vector<double>& share)
-    : neutral_(neutral), sigma_(0.005 * scale) {
+    : neutral_(neutral), sigma_(0.002 * scale) {
   // Anchors: the face the base covers, away from the mouth (whose lips move
   // on their own). Below it only the chin and jaw line, not the neck.
   const double margin = 0.08 * scale, jawReach = 0.3 * scale, ramp = 0.05 * scale;
