@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 namespace ft {
 namespace {
@@ -100,13 +101,25 @@ Points readObjPositions(const std::string& path) { return parseObjPositions(slur
 
 Mesh readObj(const std::string& path) { return parseObj(slurp(path), path); }
 
+namespace {
+
+// The line's keyword ("v", "vt", "f", ...): what runs up to the first blank.
+// Both readers take it so, and must: fuzz_obj found a "v\r\r 0 1 0" line
+// that one counted as a vertex and the other did not.
+std::string_view keyword(Cursor& c) {
+  c.skipSpace();
+  const char* kw = c.p;
+  while (c.p < c.end && *c.p != ' ' && *c.p != '\t' && *c.p != '\r') ++c.p;
+  return {kw, static_cast<size_t>(c.p - kw)};
+}
+
+}  // namespace
+
 Points parseObjPositions(const std::string& text, const std::string& path) {
   Points pts;
   pts.reserve(text.size() / 40);
   forEachLine(text, [&](Cursor c, size_t line) {
-    c.skipSpace();
-    if (c.end - c.p < 2 || c.p[0] != 'v' || (c.p[1] != ' ' && c.p[1] != '\t')) return;
-    c.p += 2;
+    if (keyword(c) != "v") return;
     Vec3 v;
     if (!c.number(v.x()) || !c.number(v.y()) || !c.number(v.z()))
       fail(path, line, "a 'v' line needs three numbers");
@@ -124,12 +137,9 @@ Mesh parseObj(const std::string& text, const std::string& path) {
   std::vector<int> fv, ft_, fn;
   std::vector<size_t> polyLine;  // the line of each polygon, for index errors
   forEachLine(text, [&](Cursor c, size_t line) {
-    c.skipSpace();
-    if (c.p >= c.end || *c.p == '#') return;
-    const char* kw = c.p;
-    while (c.p < c.end && *c.p != ' ' && *c.p != '\t' && *c.p != '\r') ++c.p;
-    const size_t kwLen = static_cast<size_t>(c.p - kw);
-    auto is = [&](const char* k) { return kwLen == std::strlen(k) && std::memcmp(kw, k, kwLen) == 0; };
+    const std::string_view kw = keyword(c);
+    if (kw.empty() || kw[0] == '#') return;
+    auto is = [&](const char* k) { return kw == k; };
     if (is("v")) {
       Vec3 v;
       if (!c.number(v.x()) || !c.number(v.y()) || !c.number(v.z()))

@@ -53,6 +53,22 @@ TEST(ObjIo, NegativeIndicesAndFacesBeforeVertices) {
   EXPECT_EQ(m.polyVerts, (std::vector<int>{0, 1, 2}));
 }
 
+TEST(ObjIo, FullAndPositionsOnlyReadersAgreeOnWhatAVertexLineIs) {
+  // Shape files go through the positions-only reader, neutrals through the
+  // full one; fuzz_obj found a carriage return after "v" that only the full
+  // reader took as a blank, so a shape had one vertex fewer than its neutral.
+  const std::string text = "v\r\r 0 \r1 0\nv\t1 0 0\r\n  v 0 0 1\nvp 1 2 3\nv0 1 2 3\nf 1 2 3\n";
+  const Mesh m = parseObj(text, "cr.obj");
+  const Points p = parseObjPositions(text, "cr.obj");
+  ASSERT_EQ(m.vertexCount(), 3u);
+  ASSERT_EQ(p.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) EXPECT_EQ(p[i], m.positions[i]) << i;
+  EXPECT_EQ(p[0], Vec3(0, 1, 0));
+  // A bare "v" is an error for both, not a line one of them skips.
+  EXPECT_THROW(parseObj("v 0 0 0\nv\n", "bare.obj"), InputError);
+  EXPECT_THROW(parseObjPositions("v 0 0 0\nv\n", "bare.obj"), InputError);
+}
+
 TEST(ObjIo, BadFilesNameTheFileAndTheProblem) {
   const std::string dir = test::tempDir("obj_bad");
   auto expectError = [&](const std::string& text, const std::string& needle) {
