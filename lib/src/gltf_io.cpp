@@ -514,12 +514,12 @@ struct Placement {
   Mat4 world = Mat4::Identity();
 };
 
-/// The first mesh reachable from the default scene (depth first, in order),
-/// or mesh 0 when the file has no scene.
-Placement placeMesh(const tinygltf::Model& m, const std::string& path) {
+/// The meshes reachable from the default scene (depth first, in order): all
+/// of them, or with `firstOnly` the first. Mesh 0 when the file has no scene.
+std::vector<Placement> placeMeshes(const tinygltf::Model& m, const std::string& path, bool firstOnly) {
   if (m.meshes.empty()) throw InputError(path, "has no meshes");
   const size_t nn = m.nodes.size();
-  Placement pl;
+  std::vector<Placement> found;
   int scene = m.defaultScene >= 0 ? m.defaultScene : (m.scenes.empty() ? -1 : 0);
   if (scene >= 0) {
     if (static_cast<size_t>(scene) >= m.scenes.size())
@@ -548,18 +548,18 @@ Placement placeMesh(const tinygltf::Model& m, const std::string& path) {
       if (node.mesh >= 0) {
         if (static_cast<size_t>(node.mesh) >= m.meshes.size())
           throw InputError(path, "node " + str(ni) + ": mesh " + std::to_string(node.mesh) + " does not exist");
-        pl.mesh = node.mesh;
-        pl.node = item.node;
-        pl.world = world;
-        return pl;
+        found.push_back({node.mesh, item.node, world});
+        if (firstOnly) return found;
       }
       for (auto it = node.children.rbegin(); it != node.children.rend(); ++it)
         stack.push_back({*it, world, "node " + str(ni)});
     }
-    throw InputError(path, "scene " + std::to_string(scene) + ": has no node with a mesh");
+    if (found.empty()) throw InputError(path, "scene " + std::to_string(scene) + ": has no node with a mesh");
+    return found;
   }
 
   // No scene: mesh 0, placed by the first node that uses it, if any.
+  Placement pl;
   pl.mesh = 0;
   std::vector<int> parent(nn, -1);
   for (size_t i = 0; i < nn; ++i)
@@ -580,7 +580,7 @@ Placement placeMesh(const tinygltf::Model& m, const std::string& path) {
       }
       break;
     }
-  return pl;
+  return {pl};
 }
 
 // ---------------------------------------------------------------------------
@@ -613,127 +613,138 @@ int attribute(const tinygltf::Primitive& p, const char* name) {
 }
 
 Loaded loadMesh(const tinygltf::Model& m, const std::string& path, bool withTargets) {
+  // A base's poses are one mesh's morph targets; a target is every mesh of
+  // the scene (face, teeth, eyes and lashes are often meshes of their own),
+  // merged in scene order with their transforms baked.
+  const std::vector<Placement> placements = placeMeshes(m, path, withTargets);
   Loaded out;
-  out.placement = placeMesh(m, path);
-  const tinygltf::Mesh& gm = m.meshes[static_cast<size_t>(out.placement.mesh)];
-  out.gmesh = &gm;
+  out.placement = placements.front();
+  out.gmesh = &m.meshes[static_cast<size_t>(out.placement.mesh)];
   out.meshTag = "mesh " + std::to_string(out.placement.mesh);
-  if (gm.primitives.empty()) throw InputError(path, out.meshTag + ": has no primitives");
-
-  const Mat4& W = out.placement.world;
-  const Mat3 L = W.block<3, 3>(0, 0);
-  const Vec3 t = W.block<3, 1>(0, 3);
-  const double det = L.determinant();
-  // Normals go by the inverse transpose; the cofactor matrix is det times it
-  // and exists even for a singular transform. Its sign is fixed below.
-  Mat3 N;
-  N.col(0) = L.col(1).cross(L.col(2));
-  N.col(1) = L.col(2).cross(L.col(0));
-  N.col(2) = L.col(0).cross(L.col(1));
-  if (det < 0) N = -N;
-  const bool mirrored = det < 0;
-
   Reader reader(m, path);
   Mesh& mesh = out.mesh;
   mesh.name = path;
-  // Kept for writeGltf to put the node back; a singular transform has
-  // flattened the mesh beyond recovery, so there is nothing to put back.
-  if (out.placement.node >= 0 && std::abs(det) > 1e-12 * std::pow(L.norm(), 3)) mesh.nodeTransform = W;
-  const size_t ntargets = gm.primitives[0].targets.size();
   bool anyUV = false, anyNormal = false;
-  for (const auto& p : gm.primitives) {
-    anyUV |= attribute(p, "TEXCOORD_0") >= 0;
-    anyNormal |= attribute(p, "NORMAL") >= 0;
-  }
-  if (withTargets) out.targets.resize(ntargets);
-
-  // Primitives with identical vertex accessors share their vertices.
-  std::map<std::vector<int>, size_t> offsetOf;
-  for (size_t pi = 0; pi < gm.primitives.size(); ++pi) {
-    const tinygltf::Primitive& p = gm.primitives[pi];
-    const std::string ptag = "primitive " + str(pi);
-    if (p.mode != TINYGLTF_MODE_TRIANGLES)
-      throw InputError(path, out.meshTag + " " + ptag + ": mode " + std::to_string(p.mode) + " (" +
-                                 modeName(p.mode) + ") is not supported, only TRIANGLES (4)");
-    if (p.targets.size() != ntargets)
-      throw InputError(path, out.meshTag + " " + ptag + ": has " + str(p.targets.size()) +
-                                 " morph targets, but primitive 0 has " + str(ntargets));
-    const int posA = attribute(p, "POSITION");
-    if (posA < 0) throw InputError(path, out.meshTag + " " + ptag + ": has no POSITION attribute");
-    const int nrmA = attribute(p, "NORMAL"), uvA = attribute(p, "TEXCOORD_0");
-    std::vector<int> key{posA, nrmA, uvA};
-    for (const auto& tg : p.targets) {
-      const auto it = tg.find("POSITION");
-      key.push_back(it == tg.end() ? -1 : it->second);
+  for (const Placement& pl : placements)
+    for (const auto& p : m.meshes[static_cast<size_t>(pl.mesh)].primitives) {
+      anyUV |= attribute(p, "TEXCOORD_0") >= 0;
+      anyNormal |= attribute(p, "NORMAL") >= 0;
     }
 
-    size_t n = 0;
-    size_t offset = mesh.positions.size();
-    const auto known = offsetOf.find(key);
-    if (known != offsetOf.end()) {
-      offset = known->second;
-      n = m.accessors[static_cast<size_t>(posA)].count;  // already read and checked
-    } else {
-      const auto pos = reader.read(posA, TINYGLTF_TYPE_VEC3, Kind::Attribute, ptag + " POSITION", kAny, &n);
-      if (offset + n > static_cast<size_t>(std::numeric_limits<int>::max()))
-        throw InputError(path, out.meshTag + ": more vertices than FaceTransfer can index");
-      offsetOf.emplace(key, offset);
-      for (size_t i = 0; i < n; ++i)
-        mesh.positions.push_back(L * Vec3(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]) + t);
-      if (anyNormal) {
-        mesh.normals.resize(offset + n, Vec3::Zero());
-        if (nrmA >= 0) {
-          const auto nrm = reader.read(nrmA, TINYGLTF_TYPE_VEC3, Kind::Attribute, ptag + " NORMAL", n);
-          for (size_t i = 0; i < n; ++i) {
-            Vec3 v = N * Vec3(nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]);
-            const double len = v.norm();
-            mesh.normals[offset + i] = len > 0 ? Vec3(v / len) : v;
+  for (const Placement& placement : placements) {
+    const tinygltf::Mesh& gm = m.meshes[static_cast<size_t>(placement.mesh)];
+    const std::string meshTag = "mesh " + std::to_string(placement.mesh);
+    if (gm.primitives.empty()) throw InputError(path, meshTag + ": has no primitives");
+
+    const Mat4& W = placement.world;
+    const Mat3 L = W.block<3, 3>(0, 0);
+    const Vec3 t = W.block<3, 1>(0, 3);
+    const double det = L.determinant();
+    // Normals go by the inverse transpose; the cofactor matrix is det times it
+    // and exists even for a singular transform. Its sign is fixed below.
+    Mat3 N;
+    N.col(0) = L.col(1).cross(L.col(2));
+    N.col(1) = L.col(2).cross(L.col(0));
+    N.col(2) = L.col(0).cross(L.col(1));
+    if (det < 0) N = -N;
+    const bool mirrored = det < 0;
+
+    // Kept for writeGltf to put the node back; a singular transform has
+    // flattened the mesh beyond recovery, so there is nothing to put back,
+    // and meshes merged from several nodes have no one transform.
+    if (placements.size() == 1 && placement.node >= 0 && std::abs(det) > 1e-12 * std::pow(L.norm(), 3))
+      mesh.nodeTransform = W;
+    const size_t ntargets = gm.primitives[0].targets.size();
+    if (withTargets) out.targets.resize(ntargets);
+
+    // Primitives with identical vertex accessors share their vertices.
+    std::map<std::vector<int>, size_t> offsetOf;
+    for (size_t pi = 0; pi < gm.primitives.size(); ++pi) {
+      const tinygltf::Primitive& p = gm.primitives[pi];
+      const std::string ptag = "primitive " + str(pi);
+      if (p.mode != TINYGLTF_MODE_TRIANGLES)
+        throw InputError(path, meshTag + " " + ptag + ": mode " + std::to_string(p.mode) + " (" +
+                                   modeName(p.mode) + ") is not supported, only TRIANGLES (4)");
+      if (p.targets.size() != ntargets)
+        throw InputError(path, meshTag + " " + ptag + ": has " + str(p.targets.size()) +
+                                   " morph targets, but primitive 0 has " + str(ntargets));
+      const int posA = attribute(p, "POSITION");
+      if (posA < 0) throw InputError(path, meshTag + " " + ptag + ": has no POSITION attribute");
+      const int nrmA = attribute(p, "NORMAL"), uvA = attribute(p, "TEXCOORD_0");
+      std::vector<int> key{posA, nrmA, uvA};
+      for (const auto& tg : p.targets) {
+        const auto it = tg.find("POSITION");
+        key.push_back(it == tg.end() ? -1 : it->second);
+      }
+
+      size_t n = 0;
+      size_t offset = mesh.positions.size();
+      const auto known = offsetOf.find(key);
+      if (known != offsetOf.end()) {
+        offset = known->second;
+        n = m.accessors[static_cast<size_t>(posA)].count;  // already read and checked
+      } else {
+        const auto pos = reader.read(posA, TINYGLTF_TYPE_VEC3, Kind::Attribute, ptag + " POSITION", kAny, &n);
+        if (offset + n > static_cast<size_t>(std::numeric_limits<int>::max()))
+          throw InputError(path, meshTag + ": more vertices than FaceTransfer can index");
+        offsetOf.emplace(key, offset);
+        for (size_t i = 0; i < n; ++i)
+          mesh.positions.push_back(L * Vec3(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]) + t);
+        if (anyNormal) {
+          mesh.normals.resize(offset + n, Vec3::Zero());
+          if (nrmA >= 0) {
+            const auto nrm = reader.read(nrmA, TINYGLTF_TYPE_VEC3, Kind::Attribute, ptag + " NORMAL", n);
+            for (size_t i = 0; i < n; ++i) {
+              Vec3 v = N * Vec3(nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]);
+              const double len = v.norm();
+              mesh.normals[offset + i] = len > 0 ? Vec3(v / len) : v;
+            }
           }
         }
-      }
-      if (anyUV) {
-        mesh.uvs.resize(offset + n, Vec2::Zero());
-        if (uvA >= 0) {
-          const auto uv = reader.read(uvA, TINYGLTF_TYPE_VEC2, Kind::Attribute, ptag + " TEXCOORD_0", n);
-          for (size_t i = 0; i < n; ++i) mesh.uvs[offset + i] = Vec2(uv[2 * i], 1.0 - uv[2 * i + 1]);
+        if (anyUV) {
+          mesh.uvs.resize(offset + n, Vec2::Zero());
+          if (uvA >= 0) {
+            const auto uv = reader.read(uvA, TINYGLTF_TYPE_VEC2, Kind::Attribute, ptag + " TEXCOORD_0", n);
+            for (size_t i = 0; i < n; ++i) mesh.uvs[offset + i] = Vec2(uv[2 * i], 1.0 - uv[2 * i + 1]);
+          }
         }
+        if (withTargets)
+          for (size_t k = 0; k < ntargets; ++k) {
+            Points& dst = out.targets[k];
+            dst.resize(offset + n, Vec3::Zero());
+            const int ta = key[3 + k];
+            if (ta < 0) continue;  // this target leaves the primitive alone
+            const auto d = reader.read(ta, TINYGLTF_TYPE_VEC3, Kind::Attribute,
+                                       ptag + " morph target " + str(k) + " POSITION", n);
+            for (size_t i = 0; i < n; ++i) dst[offset + i] = L * Vec3(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
+          }
       }
-      if (withTargets)
-        for (size_t k = 0; k < ntargets; ++k) {
-          Points& dst = out.targets[k];
-          dst.resize(offset + n, Vec3::Zero());
-          const int ta = key[3 + k];
-          if (ta < 0) continue;  // this target leaves the primitive alone
-          const auto d = reader.read(ta, TINYGLTF_TYPE_VEC3, Kind::Attribute,
-                                     ptag + " morph target " + str(k) + " POSITION", n);
-          for (size_t i = 0; i < n; ++i) dst[offset + i] = L * Vec3(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
-        }
-    }
 
-    std::vector<double> idx;
-    size_t ni = n;
-    if (p.indices >= 0)
-      idx = reader.read(p.indices, TINYGLTF_TYPE_SCALAR, Kind::Index, ptag + " indices", kAny, &ni);
-    if (ni % 3 != 0)
-      throw InputError(path, out.meshTag + " " + ptag + ": " + str(ni) + (p.indices >= 0 ? " indices" : " vertices") +
-                                 " do not make whole triangles");
-    const bool hasUV = uvA >= 0, hasN = nrmA >= 0;
-    for (size_t c = 0; c < ni; c += 3) {
-      int v[3];
-      for (int k = 0; k < 3; ++k) {
-        const double x = idx.empty() ? static_cast<double>(c + k) : idx[c + k];
-        if (!(x < static_cast<double>(n)))
-          throw InputError(path, out.meshTag + " " + ptag + ": index " + std::to_string(static_cast<uint64_t>(x)) +
-                                     " (at " + str(c + k) + ") is out of range (" + str(n) + " vertices)");
-        v[k] = static_cast<int>(offset + static_cast<size_t>(x));
+      std::vector<double> idx;
+      size_t ni = n;
+      if (p.indices >= 0)
+        idx = reader.read(p.indices, TINYGLTF_TYPE_SCALAR, Kind::Index, ptag + " indices", kAny, &ni);
+      if (ni % 3 != 0)
+        throw InputError(path, meshTag + " " + ptag + ": " + str(ni) + (p.indices >= 0 ? " indices" : " vertices") +
+                                   " do not make whole triangles");
+      const bool hasUV = uvA >= 0, hasN = nrmA >= 0;
+      for (size_t c = 0; c < ni; c += 3) {
+        int v[3];
+        for (int k = 0; k < 3; ++k) {
+          const double x = idx.empty() ? static_cast<double>(c + k) : idx[c + k];
+          if (!(x < static_cast<double>(n)))
+            throw InputError(path, meshTag + " " + ptag + ": index " + std::to_string(static_cast<uint64_t>(x)) +
+                                       " (at " + str(c + k) + ") is out of range (" + str(n) + " vertices)");
+          v[k] = static_cast<int>(offset + static_cast<size_t>(x));
+        }
+        if (mirrored) std::swap(v[1], v[2]);
+        for (int k = 0; k < 3; ++k) {
+          mesh.polyVerts.push_back(v[k]);
+          if (anyUV) mesh.polyUV.push_back(hasUV ? v[k] : -1);
+          if (anyNormal) mesh.polyNormal.push_back(hasN ? v[k] : -1);
+        }
+        mesh.polyStart.push_back(static_cast<int>(mesh.polyVerts.size()));
       }
-      if (mirrored) std::swap(v[1], v[2]);
-      for (int k = 0; k < 3; ++k) {
-        mesh.polyVerts.push_back(v[k]);
-        if (anyUV) mesh.polyUV.push_back(hasUV ? v[k] : -1);
-        if (anyNormal) mesh.polyNormal.push_back(hasN ? v[k] : -1);
-      }
-      mesh.polyStart.push_back(static_cast<int>(mesh.polyVerts.size()));
     }
   }
   return out;

@@ -547,6 +547,40 @@ TEST(GltfRead, WithoutSceneTakesTheFirstMeshPlacedByItsNode) {
   EXPECT_LT((m.positions[1] - Vec3(1, 0, -2)).norm(), 1e-12);
 }
 
+TEST(GltfRead, TargetMergesEveryMeshOfTheSceneAndBaseKeepsTheFirst) {
+  // A "face" (mesh 0, under a translated parent) and a "tooth" (mesh 1, a
+  // second node that also instances mesh 0 as a mirrored "eye"), as DCCs
+  // export heads whose pieces are objects of their own.
+  Bin bin;
+  json doc = triangleDoc(bin);
+  const size_t p = bin.add(std::vector<float>{0, 0, 0, 0, 0, 1, 0, 1, 0});
+  doc["bufferViews"].push_back(view(p, 36, 34962));
+  doc["accessors"].push_back(accessor(4, kFloat, 3, "VEC3"));
+  doc["meshes"].push_back({{"primitives", {{{"attributes", {{"POSITION", 4}}}}}}});
+  doc["nodes"] = {{{"name", "head"}, {"children", {1, 2}}, {"translation", {0, 10, 0}}},
+                  {{"name", "face"}, {"mesh", 0}},
+                  {{"name", "tooth"}, {"mesh", 1}, {"translation", {0, -1, 0}}},
+                  {{"name", "eye"}, {"mesh", 0}, {"scale", {-1, 1, 1}}}};
+  doc["scenes"] = {{{"nodes", {0, 3}}}};
+  const std::string path = writeFiles(test::tempDir("gltf_pieces"), "pieces", doc, bin);
+  const Mesh m = readGltfMesh(path);
+  ASSERT_EQ(m.vertexCount(), 9u);
+  ASSERT_EQ(m.polygonCount(), 3u);
+  EXPECT_LT((m.positions[1] - Vec3(1, 10, 0)).norm(), 1e-12);  // face, under head
+  EXPECT_LT((m.positions[4] - Vec3(0, 9, 1)).norm(), 1e-12);   // tooth: head + its own shift
+  EXPECT_LT((m.positions[7] - Vec3(-1, 0, 0)).norm(), 1e-12);  // eye: mirrored instance of mesh 0
+  EXPECT_EQ(m.polyVerts, (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 8, 7}));  // the mirror reverses its winding
+  // The tooth has no normals: its corners say so rather than borrowing.
+  ASSERT_EQ(m.polyNormal.size(), 9u);
+  EXPECT_EQ(m.polyNormal[3], -1);
+  EXPECT_EQ(m.polyNormal[6], 6);
+  EXPECT_FALSE(m.nodeTransform) << "three nodes have no one transform to write back";
+  // A base is the first mesh and its morph targets.
+  const BaseModel b = readGltfBase(path);
+  EXPECT_EQ(b.neutral.vertexCount(), 3u);
+  ASSERT_EQ(b.poses.size(), 1u);
+}
+
 TEST(GltfRead, ConcatenatesPrimitivesAndSharesIdenticalOnes) {
   Bin bin;
   json doc = triangleDoc(bin);

@@ -9,12 +9,15 @@
 
 namespace ft {
 
-/// The first mesh of the default scene (all its primitives, node transform
-/// baked) as a Mesh. Vertices of the primitives are concatenated in order;
-/// primitives that use the very same vertex accessors share their vertices.
+/// Every mesh of the default scene (all their primitives, node transforms
+/// baked) as one Mesh: a head whose face, teeth, eyes and lashes are meshes
+/// of their own becomes one mesh of several pieces. Vertices are concatenated
+/// in scene order (depth first), primitive by primitive; primitives of one
+/// mesh that use the very same vertex accessors share their vertices.
 /// UVs and normals are indexed by vertex; UVs are flipped to the OBJ
 /// convention (v = 1 - v_glTF). A mirroring transform reverses the triangle
-/// corner order. The node's world transform is kept in Mesh::nodeTransform.
+/// corner order. With a single mesh node, its world transform is kept in
+/// Mesh::nodeTransform.
 /// Every range, index and number is checked:
 /// \throw InputError naming the file and the element ("accessor 3: ...").
 Mesh readGltfMesh(const std::string& path);
