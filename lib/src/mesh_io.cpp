@@ -140,7 +140,7 @@ void checkPlyAsciiBody(const std::string& path, size_t bodyStart, const std::vec
 // every line is well formed.
 Announced checkPlyHeader(const std::string& path, long long fileSize) {
   const std::string head = readHead(path, 1 << 16);
-  bool ascii = true, ended = false;
+  bool ascii = true, ended = false, sawFormat = false;
   std::vector<PlyElement> elements;
   size_t lineNo = 0, pos = 0;
   std::string at;
@@ -170,12 +170,20 @@ Announced checkPlyHeader(const std::string& path, long long fileSize) {
     } else if (key == "end_header" && t.size() == 1) {
       ended = true;
     } else if (key == "format" && t.size() == 3) {
+      // Once, before the elements: with two, this check and OpenMesh could
+      // each take a different one (fuzz_openmesh: an ASCII body read as
+      // binary here, and OpenMesh reserving gigabytes).
+      if (sawFormat) headerFail(path, at + "a second 'format' line");
+      if (!elements.empty()) headerFail(path, at + "the 'format' line comes after an element");
+      sawFormat = true;
       if (t[1] != "ascii" && t[1] != "binary_little_endian" && t[1] != "binary_big_endian")
         headerFail(path, at + "unknown format '" + t[1] + "'");
       if (t[2] != "1.0") headerFail(path, at + "PLY version '" + t[2] + "' (only 1.0 exists)");
       ascii = t[1] == "ascii";
     } else if (key == "comment" || key == "obj_info") {
     } else if (key == "element" && t.size() == 3) {
+      for (const auto& e : elements)
+        if (e.name == t[1]) headerFail(path, at + "a second element '" + t[1] + "'");
       elements.push_back({t[1], parseCount(t[2], path, "PLY element '" + t[1] + "'"), 0, {}});
     } else if (key == "property" && elements.empty()) {
       headerFail(path, at + "a property before any element");
@@ -193,6 +201,7 @@ Announced checkPlyHeader(const std::string& path, long long fileSize) {
                            (t.size() > 1 ? " ..." : "") + "'");
     }
   }
+  if (!sawFormat) headerFail(path, "PLY header has no 'format' line");
   Announced a;
   long long left = fileSize - static_cast<long long>(pos);
   for (const auto& e : elements) {

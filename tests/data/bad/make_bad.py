@@ -62,6 +62,12 @@ write('negative_index.ply', ply_head % ('3', '1') + tri + '3 1 0  -1 0\n')
 write('word_for_number.ply', ply_head % ('3', '1') + '0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n')
 write('no_header_end.ply', 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n')
 write('garbage.ply', b'ply\n' + garbage)
+# Found by fuzz_openmesh: two format lines (ASCII, then binary) and a second
+# vertex element; OpenMesh took the ASCII one and reserved 2 GB.
+write('ply_two_formats.ply', 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n'
+      'format binary_little_endian 1.0\nelement vertex 4\nproperty double x\nend_header\n0\n1\n2\n')
+write('ply_element_twice.ply', 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n'
+      'element vertex 1\nproperty float y\nend_header\n0\n1\n')
 write('empty.off', b'')
 write('huge_count.off', 'OFF\n999999999999 1 0\n' + tri + '3 0 1 2\n')
 write('truncated.off', 'OFF\n8 1 0\n' + tri)
