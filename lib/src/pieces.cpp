@@ -6,7 +6,6 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <numeric>
 #include <queue>
 
@@ -137,16 +136,22 @@ PieceSplit splitPieces(const Points& positions, const std::vector<std::array<int
   for (int k : keyPoints)
     if (s.piece[static_cast<size_t>(k)] >= 0) s.face[static_cast<size_t>(s.piece[static_cast<size_t>(k)])] = 1;
   // Closed: every welded edge shared by two triangles or more.
-  std::map<std::pair<int, int>, int> edgeUse;
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(3 * wt.size());
   for (const auto& t : wt)
     for (int k = 0; k < 3; ++k) {
       int a = t[static_cast<size_t>(k)], b = t[static_cast<size_t>((k + 1) % 3)];
       if (a > b) std::swap(a, b);
-      if (a != b) ++edgeUse[{a, b}];
+      if (a != b) edges.emplace_back(a, b);
     }
+  std::sort(edges.begin(), edges.end());
   s.closed.assign(static_cast<size_t>(s.count), 1);
-  for (const auto& [e, c] : edgeUse)
-    if (c == 1) s.closed[static_cast<size_t>(s.piece[static_cast<size_t>(e.first)])] = 0;
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i + 1;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 1) s.closed[static_cast<size_t>(s.piece[static_cast<size_t>(edges[i].first)])] = 0;
+    i = j;
+  }
   return s;
 }
 
