@@ -5,7 +5,7 @@
 // surface. Prints one row per case, variant and method. Not part of ctest.
 //
 //   build/bin/facetransfer_accuracy [--shared DIR] [--methods registration,vertex,cluster]
-//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,noise]
+//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,noise] [--noise-seed N]
 //                                   [--stiffness-start A] [--stiffness-end A] [--steps N]
 //                                   [--iterations N] [--landmark-weight W] [--motion-scale similarity|affine|auto]
 #include "facetransfer/base_model.h"
@@ -111,6 +111,7 @@ struct Score {
 
 Settings gTuning;
 bool gRawMap = false;  // registration parameters from the command line
+unsigned gNoiseSeed = 7;
 
 void run(const BaseModel& base, const Landmarks& bl, const Case& c, const std::string& methodName) {
   Settings s = gTuning;
@@ -179,10 +180,11 @@ int main(int argc, char** argv) {
     else if (a == "--dead-zone") gTuning.registration.motionDeadZone = std::stod(v);
     else if (a == "--full-at") gTuning.registration.motionFullAt = std::stod(v);
     else if (a == "--raw-map") gRawMap = v == "on";
+    else if (a == "--noise-seed") gNoiseSeed = static_cast<unsigned>(std::stoul(v));
     else if (a == "--motion-scale")
       gTuning.motionScale = v == "similarity" ? MotionScale::Similarity : v == "affine" ? MotionScale::Affine : MotionScale::Auto;
     else {
-      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,noise]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,noise] [--noise-seed N]\n", argv[0]);
       return 2;
     }
   }
@@ -204,7 +206,7 @@ int main(int argc, char** argv) {
         // narrower and longer at once, where identity and stretch mix.
         const Case v = variant == "stretch"      ? stretched(c, Vec3(1.0, 1.2, 1.0), variant)
                        : variant == "stretch-xy" ? stretched(c, Vec3(0.92, 1.18, 1.0), variant)
-                       : variant == "noise"      ? noisy(c, 7)
+                       : variant == "noise"      ? noisy(c, gNoiseSeed)
                                                  : c;
         for (const auto& m : methods) run(base, bl, v, m);
       }
