@@ -163,8 +163,9 @@ Announced checkPlyHeader(const std::string& path, long long fileSize) {
     const bool printable = std::all_of(t.begin(), t.end(), [](const std::string& x) {
       return std::all_of(x.begin(), x.end(), [](char c) { return c > ' ' && c < 127; });
     });
-    if (!printable && key != "comment" && key != "obj_info")
-      headerFail(path, at + "not a PLY header line: it holds binary bytes");
+    // Comments too: OpenMesh's format probe (can_u_read) crashes on some
+    // comment and obj_info lines of binary bytes (fuzz_openmesh).
+    if (!printable) headerFail(path, at + "not a PLY header line: it holds binary bytes");
     if (lineNo == 1) {
       if (key != "ply" || t.size() != 1) headerFail(path, at + "a PLY file starts with a line 'ply'");
     } else if (key == "end_header" && t.size() == 1) {

@@ -66,6 +66,21 @@ write('garbage.ply', b'ply\n' + garbage)
 # vertex element; OpenMesh took the ASCII one and reserved 2 GB.
 write('ply_two_formats.ply', 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n'
       'format binary_little_endian 1.0\nelement vertex 4\nproperty double x\nend_header\n0\n1\n2\n')
+# Found by fuzz_openmesh: comment and obj_info lines of binary bytes crash
+# OpenMesh's format probe (SEGV in _PLYReader_::can_u_read). The input as found:
+write('ply_binary_comment.ply', base64.b64decode(
+    'cGx5CmZvcm1hdCBhc2NpaSAxLjAKY29tbWVudCD///////9//////wED/////////2VudCB2'
+    'ZXJ0ZXQKY29tbWVudCBhc2NpaSAxLjAKY29tbWVudCD///////9//////wED/////////2Vu'
+    'dCB2ZXJ0ZXQKY29tbWVudCA0IHQgdmVydGV4IDkxLiA2q2Fz22NpaSAgOQpvYmpfaW5mbyBt'
+    'ZW50/zAKY29tbWVudCD///////8AAAAAAAAAT////////2VudCB2ZXJ0ZXQKY29tbWVudCA0'
+    'IHQgdmVydGV4IDkKb2JqX2luZm8gbWVudCA2q2Fz22NpaSAgOQpvYmpfaW5mbyBtZW50//8g'
+    'NP8Kb2JqX2luZm8gbWVudCA2YGFzY2lpICA5Cm9ial9pbmZvIDQgdCB2ZXJ0ZXggOTEuIDar'
+    'YXPbY2lpICA5Cm9ial9pbmZvIG1lbnT/MApjb21tZW50IP///////wAAAAAAAABP////////'
+    'ZW50IHZlcnRldApjb21tZW50IDQgdCB2ZXJ0ZXggOQpvYmpfaW5mbyBtZW50IDarYXPbY2lp'
+    'ICA5Cm9ial9pbmZvIG1lbnT//yA0/wpvYmpfaW5mbyBwcm9wZXJ0eSBsaXN0IHVjaGFyIGlu'
+    'dCB2ZXJuZGljZXMKZW5kX2hlYWRlcgoxIDAgMAoxMCAgMAowIDEgMAowIC0xIDAKIDAgMDEK'
+    'MyAwIDEgMgozIDEgMCAzCiAwMSAzbWVudCA2YGFzY2lpICA5Cm9ial9pbmZvIG1lbnT//yAz'
+    '//f//3ViZWZvcm1hdG50NQo='))
 write('ply_element_twice.ply', 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n'
       'element vertex 1\nproperty float y\nend_header\n0\n1\n')
 write('empty.off', b'')
