@@ -223,12 +223,17 @@ Announced checkPlyHeader(const std::string& path, long long fileSize) {
 // fewer than 3 corners (fuzz_openmesh found it taking a colour for a corner
 // count and reserving gigabytes).
 void checkOffAsciiBody(const std::string& path, size_t bodyStart, const Announced& a) {
+  // Blank as the stream's >> sees it: a form feed alone is a blank line too
+  // (fuzz_openmesh: "\f" passed as a face line and held no corner count).
+  auto blank = [](const std::string& l) {
+    return std::all_of(l.begin(), l.end(), [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; });
+  };
   std::ifstream in(path, std::ios::binary);
   in.seekg(static_cast<std::streamoff>(bodyStart));
   std::string line;
   long long lineNo = 0;
   // The rest of the counts line.
-  if (std::getline(in, line) && line.find_first_not_of(" \t\r") != std::string::npos)
+  if (std::getline(in, line) && !blank(line))
     headerFail(path, "OFF header: the counts line holds more than three counts");
   auto nextLine = [&](const std::string& what) {
     for (;;) {
@@ -236,8 +241,7 @@ void checkOffAsciiBody(const std::string& path, size_t bodyStart, const Announce
       ++lineNo;
       if (line.find('#') != std::string::npos)
         headerFail(path, what + ": '#' comments are not supported by the OFF reader");
-      if (line.find_first_not_of(" \t\r") == std::string::npos)
-        headerFail(path, what + ": blank lines inside the OFF data are not supported");
+      if (blank(line)) headerFail(path, what + ": blank lines inside the OFF data are not supported");
       return;
     }
   };

@@ -84,6 +84,9 @@ write('ply_binary_comment.ply', base64.b64decode(
 write('ply_element_twice.ply', 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n'
       'element vertex 1\nproperty float y\nend_header\n0\n1\n')
 write('empty.off', b'')
+# Found by fuzz_openmesh: a form feed alone on a face line passed as not
+# blank, then held no corner count (a null dereference in the check itself).
+write('off_form_feed_face.off', b'OFF\n\n0 1 01\n\x0c')
 write('huge_count.off', 'OFF\n999999999999 1 0\n' + tri + '3 0 1 2\n')
 write('truncated.off', 'OFF\n8 1 0\n' + tri)
 write('face_index_out_of_range.off', 'OFF\n3 1 0\n' + tri + '3 0 1 9\n')
