@@ -311,18 +311,33 @@ void benchTarget(const Options& o, const std::string& spec) {
   pr.row("transfer all 53 poses", n, tPoses);
 
   // A 1000-frame weight animation: three poses overlapping at a time.
-  Points frame;
+  auto weightsAt = [&](size_t f, std::vector<double>& w) {
+    w.assign(poses.size(), 0.0);
+    for (size_t k = 0; k < 3; ++k) w[(f / 40 + k * 7) % w.size()] = 0.5 + 0.5 * std::sin(0.05 * double(f) + double(k));
+  };
+  // The bake: float frames (what a point cache or a GPU buffer stores),
+  // made 32 at a time into one reused buffer and handed on, as a writer
+  // would take them. The checksum reads one vertex of every frame.
   double checksum = 0;
-  std::vector<double> w(poses.size(), 0.0);
   const Timing tBake = medianSeconds(heavyRuns, [&] {
-    for (int f = 0; f < 1000; ++f) {
-      std::fill(w.begin(), w.end(), 0.0);
-      for (int k = 0; k < 3; ++k) w[(f / 40 + k * 7) % w.size()] = 0.5 + 0.5 * std::sin(0.05 * f + k);
+    checksum = 0;
+    bakeSequence(target.positions, poses, 1000, weightsAt, [&](size_t first, size_t count, const float* xyz) {
+      for (size_t k = 0; k < count; ++k) checksum += xyz[3 * (n * k + (first + k) % n)];
+    });
+  });
+  pr.row("bake 1000 frames (3 active), float", n, tBake, fmt("checksum %.6g", checksum));
+  // The same frames one at a time in double, as the app's timeline makes them.
+  Points frame;
+  std::vector<double> w;
+  const Timing tFrames = medianSeconds(heavyRuns, [&] {
+    checksum = 0;
+    for (size_t f = 0; f < 1000; ++f) {
+      weightsAt(f, w);
       evaluateFrame(target.positions, poses, w, frame);
       checksum += frame[f % n].x();
     }
   });
-  pr.row("bake 1000 frames (3 poses active)", n, tBake, fmt("checksum %.6g", checksum));
+  pr.row("1000 x evaluateFrame (3 active)", n, tFrames, fmt("checksum %.6g", checksum));
 
   std::vector<std::string> names;
   for (const auto& p : base.poses) names.push_back(p.name);
@@ -332,7 +347,7 @@ void benchTarget(const Options& o, const std::string& spec) {
   ObjSequenceOptions so;
   const Timing tSeq = medianSeconds(1, [&] {
     writeObjSequence(o.tmp + "/seq", target, 100, [&](size_t f, Points& p) {
-      std::fill(w.begin(), w.end(), 0.0);
+      w.assign(poses.size(), 0.0);
       w[f % w.size()] = 1;
       evaluateFrame(target.positions, poses, w, p);
     }, so);

@@ -52,6 +52,104 @@ void evaluateFrame(const Points& neutral, const std::vector<Points>& poses,
   }, n * (active.size() + 1) >= 200000 ? 1 : blocks);  // small frames: not worth a thread
 }
 
+namespace {
+
+// One pass over a block: s = from[j] + w[0] d[0][j] + ... + w[K-1] d[K-1][j],
+// added left to right as evaluateFrame adds its poses, into `acc` or, on
+// the last pass, rounded into `out`. K is fixed at compile time so that the
+// whole sum is one vectorized loop with one load of each input and one store.
+template <int K, bool Last>
+void blockPass(const double* __restrict from, const double* const* d, const double* w, size_t len,
+               double* __restrict acc, float* __restrict out) {
+  const double* __restrict p[K > 0 ? K : 1];
+  for (int k = 0; k < K; ++k) p[k] = d[k];
+  for (size_t j = 0; j < len; ++j) {
+    double s = from[j];
+    for (int k = 0; k < K; ++k) s += w[k] * p[k][j];
+    if constexpr (Last) out[j] = static_cast<float>(s);
+    else acc[j] = s;
+  }
+}
+
+template <bool Last>
+void blockPass(int k, const double* from, const double* const* d, const double* w, size_t len, double* acc,
+               float* out) {
+  switch (k) {
+    case 0: blockPass<0, Last>(from, d, w, len, acc, out); break;
+    case 1: blockPass<1, Last>(from, d, w, len, acc, out); break;
+    case 2: blockPass<2, Last>(from, d, w, len, acc, out); break;
+    case 3: blockPass<3, Last>(from, d, w, len, acc, out); break;
+    default: blockPass<4, Last>(from, d, w, len, acc, out); break;
+  }
+}
+
+}  // namespace
+
+void bakeFrames(const Points& neutral, const std::vector<Points>& poses,
+                const std::vector<std::vector<double>>& weights, float* out) {
+  const size_t n = neutral.size(), frames = weights.size();
+  for (size_t i = 0; i < poses.size(); ++i)
+    if (poses[i].size() != n)
+      throw InputError("", "pose " + std::to_string(i) + " has " + std::to_string(poses[i].size()) +
+                               " vertices, the neutral " + std::to_string(n));
+  if (n == 0 || frames == 0) return;
+  // Per frame, the poses with a nonzero weight (as evaluateFrame takes them)
+  // and those weights, in pose order.
+  std::vector<std::vector<const double*>> pose(frames);
+  std::vector<std::vector<double>> weight(frames);
+  for (size_t f = 0; f < frames; ++f)
+    for (size_t i = 0; i < poses.size() && i < weights[f].size(); ++i)
+      if (weights[f][i] != 0) {
+        pose[f].push_back(poses[i].data()->data());
+        weight[f].push_back(weights[f][i]);
+      }
+  // Memory-bound, as evaluateFrame is, but a block of 512 vertices of the
+  // neutral and of every pose (12 KB each) stays in L2 while all the call's
+  // frames are made from it: memory then sees the float frames written and
+  // the inputs read once. Each coordinate sums in the same order as in
+  // evaluateFrame (no FMA without -mfma), so rounding the sum to float gives
+  // exactly evaluateFrame's frame rounded to float.
+  constexpr size_t kBlock = 512;
+  constexpr int kPass = 4;  // poses added per pass over a block
+  const double* base = neutral.data()->data();
+  const size_t blocks = (n + kBlock - 1) / kBlock;
+  parallelFor(blocks, [&](size_t b) {
+    const size_t lo = 3 * b * kBlock, len = 3 * std::min(n, (b + 1) * kBlock) - lo;
+    double acc[2][3 * kBlock];  // passes alternate between the two
+    const double* at[kPass];
+    for (size_t f = 0; f < frames; ++f) {
+      const size_t active = pose[f].size();
+      const double* from = base + lo;
+      size_t done = 0;
+      for (int side = 0;; side ^= 1) {
+        const int k = static_cast<int>(std::min<size_t>(kPass, active - done));
+        for (int i = 0; i < k; ++i) at[i] = pose[f][done + static_cast<size_t>(i)] + lo;
+        const double* w = weight[f].data() + done;
+        done += static_cast<size_t>(k);
+        if (done == active) {
+          blockPass<true>(k, from, at, w, len, nullptr, out + 3 * n * f + lo);
+          break;
+        }
+        blockPass<false>(k, from, at, w, len, acc[side], nullptr);
+        from = acc[side];
+      }
+    }
+  }, n * frames >= 100000 ? 4 : blocks);  // a few small frames: not worth a thread
+}
+
+void bakeSequence(const Points& neutral, const std::vector<Points>& poses, size_t count,
+                  const FrameWeightsFn& weightsOf, const BakedFramesFn& consume, size_t batch) {
+  batch = std::max<size_t>(1, std::min(batch, count));
+  std::vector<std::vector<double>> w;
+  std::vector<float> buffer(3 * neutral.size() * batch);
+  for (size_t first = 0; first < count; first += batch) {
+    w.resize(std::min(batch, count - first));
+    for (size_t f = 0; f < w.size(); ++f) weightsOf(first + f, w[f]);
+    bakeFrames(neutral, poses, w, buffer.data());
+    consume(first, w.size(), buffer.data());
+  }
+}
+
 std::vector<Points> transferPoses(const TransferSetup& setup, const BaseModel& base,
                                   const ProgressFn& progress) {
   std::vector<Points> out;

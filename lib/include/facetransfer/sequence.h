@@ -29,6 +29,28 @@ WeightTrack sampleTimeline(const Timeline& t, const std::vector<std::string>& po
 void evaluateFrame(const Points& neutral, const std::vector<Points>& poses,
                    const std::vector<double>& weights, Points& out);
 
+/// Frames of a weight animation in float xyz (x0 y0 z0 x1 ...), the
+/// precision of point caches and GPU buffers: frame f, made from weights[f],
+/// goes to out + 3 * neutral.size() * f, and each value is evaluateFrame's
+/// for those weights rounded to float. Work goes block of vertices by block
+/// of vertices through every frame of the call, so each neutral and pose
+/// block is read from memory once per call rather than once per frame: give
+/// it batches of frames (bakeSequence does).
+/// \throw InputError when a pose's vertex count is not the neutral's.
+void bakeFrames(const Points& neutral, const std::vector<Points>& poses,
+                const std::vector<std::vector<double>>& weights, float* out);
+
+/// Fills `weights` (resized by the callee) with frame f's pose weights.
+using FrameWeightsFn = std::function<void(size_t f, std::vector<double>& weights)>;
+/// Receives frames first .. first+count-1 as bakeFrames writes them; the
+/// buffer is reused for the next batch once the call returns.
+using BakedFramesFn = std::function<void(size_t first, size_t count, const float* xyz)>;
+
+/// `count` frames baked `batch` at a time (bakeFrames) into one reused
+/// buffer of batch x 12 bytes per vertex, and handed to `consume` in order.
+void bakeSequence(const Points& neutral, const std::vector<Points>& poses, size_t count,
+                  const FrameWeightsFn& weightsOf, const BakedFramesFn& consume, size_t batch = 32);
+
 /// Every base pose carried onto the target (target units), in base order.
 std::vector<Points> transferPoses(const TransferSetup& setup, const BaseModel& base,
                                   const ProgressFn& progress = {});
