@@ -12,7 +12,7 @@
 //
 //   build/bin/facetransfer_bench [--shared DIR] [--runs K] [--targets A,B,..]
 //       [--base ict|ict:ss] [--exact-max N] [--registration-max N]
-//       [--threads SPEC] [--frame-eval] [--write-target SPEC DIR]
+//       [--threads SPEC] [--frame-eval] [--frame-target SPEC] [--write-target SPEC DIR]
 #include "facetransfer/base_model.h"
 #include "facetransfer/gltf_io.h"
 #include "facetransfer/io.h"
@@ -189,6 +189,7 @@ struct Options {
   size_t exactMax = 130000, registrationMax = 400000, bruteMax = 40000;
   std::string threads;  ///< a target spec for the 1- vs 2-thread rows
   bool frameEval = false;
+  std::string frameTarget = "dense:m";
   std::string tmp;
 };
 
@@ -385,34 +386,39 @@ void benchThreads(const Options& o, const std::string& spec) {
   }
 }
 
-// The app's timeline: one frame of the target from transferred poses.
+// The app's timeline: one frame of a 100k target (dense:m, as in the
+// table's 105k column) from the transferred poses, the way the app asks for
+// it (TransferSetup::evaluateFrame) and as the plain sum of transferred
+// poses (evaluateFrame), which it must equal.
 void benchFrameEval(const Options& o) {
   const BaseModel base = loadBaseObjFolder(o.shared + "/base/neutral.obj", o.shared + "/base/shapes");
   const Landmarks bl = readLandmarks(o.shared + "/base/landmarks.json", base.neutral);
-  // A ~45k face: the ICT base itself midpoint-subdivided, as a target.
-  const Mesh target = refine(base.neutral, 'm').mesh;
-  Printer pr{"ict", "ict:m"};
+  Landmarks tl;
+  std::string lmFile;
+  const Mesh target = makeTarget(o.shared, o.frameTarget, tl, lmFile);
+  Printer pr{"ict", o.frameTarget};
   Settings vs;
   vs.method = Method::Vertex;
-  const TransferSetup setup(base.neutral, bl, target, bl, vs);
+  const TransferSetup setup(base.neutral, bl, target, tl, vs);
   const std::vector<Points> poses = transferPoses(setup, base);
-  Points out;
+  Points out, plain;
   for (int active : {3, 53}) {
     std::vector<double> w(poses.size(), 0.0);
-    for (int k = 0; k < active; ++k) w[k] = 0.3 + 0.01 * k;
-    const Timing t = medianSeconds(201, [&] { evaluateFrame(target.positions, poses, w, out); });
-    pr.row(active == 3 ? "evaluate 1 frame, 3 poses active" : "evaluate 1 frame, all 53 active", target.vertexCount(),
-           t, fmt("%.2f ms (target <= 5 ms)", 1e3 * t));
+    for (int k = 0; k < active; ++k) w[static_cast<size_t>(k)] = 0.3 + 0.01 * k;
+    const Timing t = medianSeconds(201, [&] { setup.evaluateFrame(target.positions, base, poses, w, out); });
+    const Timing tp = medianSeconds(201, [&] { evaluateFrame(target.positions, poses, w, plain); });
+    double diff = 0, motion = 0;
+    for (size_t v = 0; v < out.size(); ++v) {
+      diff = std::max(diff, (out[v] - plain[v]).norm());
+      motion = std::max(motion, (plain[v] - target.positions[v]).norm());
+    }
+    const std::string label = std::to_string(active) + " active";
+    pr.row(("app frame, " + label).c_str(), target.vertexCount(), t,
+           fmt("%.2f ms (%.2f ms CPU; target <= 5 ms)", 1e3 * t.wall, 1e3 * t.cpu) +
+               fmt(", max difference %.1e of the motion", diff / motion));
+    pr.row(("sum of transferred, " + label).c_str(), target.vertexCount(), tp,
+           fmt("%.2f ms (%.2f ms CPU)", 1e3 * tp.wall, 1e3 * tp.cpu));
   }
-  // Without precomputed poses: the base frame mapped by the sparse product.
-  Points disp(base.neutral.vertexCount(), Vec3::Zero());
-  const Timing t = medianSeconds(201, [&] {
-    std::fill(disp.begin(), disp.end(), Vec3::Zero());
-    for (size_t i = 0; i < base.poses.size(); ++i)
-      for (size_t v = 0; v < disp.size(); ++v) disp[v] += 0.3 * base.poses[i].displacement[v];
-    out = setup.transferDisplacement(disp);
-  });
-  pr.row("evaluate 1 frame, base sum + product", target.vertexCount(), t, fmt("%.2f ms, all 53 active", 1e3 * t));
 }
 
 // Runs fn in a child process so its peak memory is its own.
@@ -459,12 +465,13 @@ int main(int argc, char** argv) {
     else if (a == "--registration-max" && more) o.registrationMax = std::strtoul(argv[++i], nullptr, 10);
     else if (a == "--threads" && more) o.threads = argv[++i];
     else if (a == "--frame-eval") o.frameEval = true;
+    else if (a == "--frame-target" && more) o.frameTarget = argv[++i];
     else if (a == "--write-target" && i + 2 < argc) writeSpec = argv[++i], writeDir = argv[++i];
     else {
       std::printf(
           "usage: facetransfer_bench [--shared DIR] [--runs K] [--targets remesh,dense,dense:m,...]\n"
           "         [--base ict|ict:ss] [--exact-max N] [--registration-max N] [--threads SPEC]\n"
-          "         [--frame-eval] [--write-target SPEC DIR]\n"
+          "         [--frame-eval] [--frame-target SPEC] [--write-target SPEC DIR]\n"
           "  a target SPEC is remesh|dense|moved, refined by ':' then m (midpoint, x4) and s (sqrt3, x3)\n"
           "  an empty --targets \"\" skips the per-size rows\n");
       return 2;

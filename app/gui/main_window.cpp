@@ -833,7 +833,10 @@ void MainWindow::updatePreview() {
     ft::evaluateFrame(b->neutral.positions, baseDisplacements_, w, out);
     views_[0]->setPositions(out);
     if (t) {
-      if (haveTransfer) ft::evaluateFrame(t->positions, tp, w, out);
+      // The setup's frame sums the base poses first when many are active
+      // (issue 5: a 100k frame with all 53 in <= 5 ms); the same frame.
+      if (haveTransfer && project_.setup()) project_.setup()->evaluateFrame(t->positions, *b, tp, w, out);
+      else if (haveTransfer) ft::evaluateFrame(t->positions, tp, w, out);
       views_[1]->setPositions(haveTransfer ? out : t->positions);
     }
   } else {

@@ -1,4 +1,6 @@
+#include "facetransfer/base_model.h"
 #include "facetransfer/error.h"
+#include "facetransfer/sequence.h"
 #include "facetransfer/transfer.h"
 #include "test_support.h"
 
@@ -171,4 +173,86 @@ TEST(Transfer, BadInputIsRefusedWithTheFileNamed) {
   }
   Points wrong(3);
   EXPECT_THROW(TransferSetup(m, l, m, l, test::vertexMethod()).transferDisplacement(wrong), InputError);
+}
+
+namespace {
+
+// A base of six poses on a coarse slit face: the lip-and-jaw expression and
+// smooth fields that differ pose to pose.
+BaseModel coarseBase(Landmarks& bl) {
+  BaseModel b;
+  b.neutral = test::slitFace(12, 14, &bl);
+  b.poses.push_back({"expression", expression(b.neutral, bl)});
+  for (int k = 1; k < 6; ++k) {
+    Points d(b.neutral.vertexCount());
+    for (size_t v = 0; v < d.size(); ++v) {
+      const Vec3& p = b.neutral.positions[v];
+      d[v] = 0.01 * Vec3(std::sin(k + 3 * p.x()), std::cos(2 * k + 2 * p.y()), k * p.x() * p.y());
+    }
+    b.poses.push_back({"pose" + std::to_string(k), d});
+  }
+  return b;
+}
+
+// The largest distance between the setup's frame and the plain sum of the
+// transferred poses, relative to the largest motion of that frame.
+double frameDifference(const TransferSetup& setup, const Mesh& target, const BaseModel& base,
+                       const std::vector<Points>& transferred, const std::vector<double>& w) {
+  Points fast, plain;
+  setup.evaluateFrame(target.positions, base, transferred, w, fast);
+  evaluateFrame(target.positions, transferred, w, plain);
+  EXPECT_EQ(fast.size(), plain.size());
+  double diff = 0, motion = 0;
+  for (size_t v = 0; v < plain.size(); ++v) {
+    diff = std::max(diff, (fast[v] - plain[v]).norm());
+    motion = std::max(motion, (plain[v] - target.positions[v]).norm());
+  }
+  EXPECT_GT(motion, 1e-3);
+  return diff / motion;
+}
+
+// Frames with one pose active (the transferred poses are summed), with all
+// of them (the base poses are summed and mapped: the target has 20x the
+// base's vertices), with negative weights and with a weight past the last pose.
+const std::vector<std::vector<double>> kFrameWeights{
+    {0, 0.8}, {0.3, 0.5, 0.7, 0.2, 0.9, 1}, {-0.4, 0.5, 0, 1.5, -0.2, 0.1}, {1, 1, 1, 1, 1, 1, 7}};
+
+}  // namespace
+
+TEST(Transfer, SetupFrameIsTheSumOfTheTransferredPoses) {
+  Landmarks bl, tl;
+  const BaseModel base = coarseBase(bl);
+  const Mesh target = test::slitFace(60, 72, &tl);
+  const TransferSetup setup(base.neutral, bl, target, tl, test::vertexMethod());
+  const std::vector<Points> transferred = transferPoses(setup, base);
+  for (const auto& w : kFrameWeights) EXPECT_LT(frameDifference(setup, target, base, transferred, w), 1e-12);
+  // All weights zero: the neutral itself.
+  Points out;
+  setup.evaluateFrame(target.positions, base, transferred, std::vector<double>(6, 0.0), out);
+  EXPECT_TRUE(out == target.positions);
+  // Sizes of another pair are refused, not read past.
+  std::vector<Points> fewer = transferred;
+  fewer.pop_back();
+  EXPECT_THROW(setup.evaluateFrame(target.positions, base, fewer, kFrameWeights[1], out), InputError);
+  EXPECT_THROW(setup.evaluateFrame(base.neutral.positions, base, transferred, kFrameWeights[1], out), InputError);
+}
+
+TEST(Transfer, SetupFrameKeepsTheRigidPiecesOfTheTransferredPoses) {
+  // A closed "tooth" behind the mouth: the registration moves it rigidly
+  // with the jaw, a motion fitted per pose and so not linear in the pose.
+  Landmarks bl, tl;
+  const BaseModel base = coarseBase(bl);
+  Mesh target = test::slitFace(60, 72, &tl);
+  const int first = static_cast<int>(target.vertexCount());
+  for (int i = 0; i < 8; ++i)
+    target.positions.push_back(Vec3(0.5, 0.3, -0.2) + 0.05 * Vec3(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1));
+  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : q) target.addPolygon({first + f[0], first + f[1], first + f[2], first + f[3]});
+  const TransferSetup setup(base.neutral, bl, target, tl, Settings{});
+  const std::vector<Points> transferred = transferPoses(setup, base);
+  // The tooth's motion is not the map's: the map row of a rigid vertex is empty.
+  const auto tooth = static_cast<Eigen::Index>(first);
+  EXPECT_EQ(setup.map().row(tooth).nonZeros(), 0);
+  EXPECT_GT(transferred[0][static_cast<size_t>(first)].norm(), 1e-4);
+  for (const auto& w : kFrameWeights) EXPECT_LT(frameDifference(setup, target, base, transferred, w), 1e-12);
 }

@@ -18,6 +18,7 @@ namespace ft {
 
 class RigidFollow;
 struct PieceSplit;
+struct BaseModel;
 
 enum class Method {
   Vertex,   ///< METHOD.md §4, vertex-based transfer (the main method)
@@ -59,6 +60,18 @@ public:
 
   /// A base displacement field (base units) as a target one (target units).
   Points transferDisplacement(const Points& baseDisplacement) const;
+
+  /// One animation frame, `targetNeutral` + sum_i weights[i] * transferred[i],
+  /// with `transferred` = transferPoses(*this, base): the frame evaluateFrame
+  /// gives, to rounding. With many poses active it is made the cheaper way:
+  /// the base displacements (far fewer vertices than a dense target's) are
+  /// summed first and the sum goes through the sparse map once. Vertices
+  /// that follow the skull or jaw rigidly take the transferred poses' sum,
+  /// as that part of the transfer is not linear. Weights past the last pose
+  /// are ignored, as in evaluateFrame.
+  /// \throw InputError when the sizes do not belong to this setup.
+  void evaluateFrame(const Points& targetNeutral, const BaseModel& base, const std::vector<Points>& transferred,
+                     const std::vector<double>& weights, Points& out) const;
 
   /// The sparse map from base to target displacements in the common frame:
   /// target_disp_common = M * base_disp_common (rows: target vertices).
@@ -109,6 +122,9 @@ private:
   /// rest being its map_ row (scaled by 1 - share).
   std::shared_ptr<const RigidFollow> rigid_;
   std::vector<double> rigidShare_;
+  /// The vertices whose transfer is not linear in the base displacement
+  /// (rigidShare_ > 0 with a rigid_ motion): evaluateFrame sums their poses.
+  std::vector<int> nonlinear_;
 };
 
 }  // namespace ft
