@@ -1,6 +1,7 @@
 #include "surface_index.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <tuple>
 #include <utility>
@@ -130,10 +131,30 @@ SurfaceIndex::SurfaceIndex(const std::vector<std::array<int, 3>>& tris, std::vec
     : tris_(&tris), sides_(std::move(sides)), around_(vertexTriangles(vertexCount, tris)),
       boundary_(boundaryVertices(vertexCount, tris)) {
   if (sides_.size() != vertexCount) sides_.assign(vertexCount, NoSide);
+  static_assert(kSeamSideCount <= 8, "side bits must fit a byte");
+  triSides_.resize(tris.size());
+  for (size_t t = 0; t < tris.size(); ++t)
+    for (int k = 0; k < 3; ++k) triSides_[t] |= static_cast<unsigned char>(1u << sides_[static_cast<size_t>(tris[t][k])]);
 }
 
 void SurfaceIndex::build(const Points& positions) {
   positions_ = &positions;
+  const auto& tris = *tris_;
+  triNormal_.resize(tris.size());
+  triNormalLength_.resize(tris.size());
+  triCentre_.resize(tris.size());
+  triRadius_.resize(tris.size());
+  for (size_t t = 0; t < tris.size(); ++t) {
+    const Vec3& a = positions[static_cast<size_t>(tris[t][0])];
+    triNormal_[t] = (positions[static_cast<size_t>(tris[t][1])] - a).cross(positions[static_cast<size_t>(tris[t][2])] - a);
+    triNormalLength_[t] = triNormal_[t].norm();
+    Vec3 c = Vec3::Zero();
+    for (int k = 0; k < 3; ++k) c += positions[static_cast<size_t>(tris[t][k])];
+    triCentre_[t] = c / 3.0;
+    double r2 = 0;
+    for (int k = 0; k < 3; ++k) r2 = std::max(r2, (positions[static_cast<size_t>(tris[t][k])] - triCentre_[t]).squaredNorm());
+    triRadius_[t] = std::sqrt(r2);
+  }
   for (int e = 0; e < kSeamSideCount; ++e) {
     Points pts;
     std::vector<int> ids;
@@ -161,22 +182,39 @@ SurfaceHit SurfaceIndex::closest(const Vec3& p, int side, const Vec3* normal, do
   const size_t found = tree.nearest(p, K, ids, d2);
   SurfaceHit best;
   best.dist2 = std::numeric_limits<double>::infinity();
+  // The nearest vertices are neighbours, so their fans overlap: each
+  // triangle is tested once (a repeat could never be strictly closer, so
+  // skipping it changes no result). Past the list's room, repeats are
+  // simply tested again.
+  constexpr size_t kRoom = 96;
+  int tested[kRoom];
+  size_t testedCount = 0;
+  const unsigned excludedBit = excluded != NoSide ? 1u << excluded : 0u;
+  double bestDist = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < found; ++k)
     for (int i = around_.start[ids[k]]; i < around_.start[ids[k] + 1]; ++i) {
       const int ti = around_.tri[i];
+      if (std::find(tested, tested + testedCount, ti) != tested + testedCount) continue;
+      if (testedCount < kRoom) tested[testedCount++] = ti;
+      if (triSides_[static_cast<size_t>(ti)] & excludedBit) continue;
+      // No point of the triangle is nearer than its bounding sphere: one
+      // that cannot beat the best so far is skipped (it could never have
+      // replaced it), which leaves ~5 of the ~25 triangles to the full test.
+      // The margin keeps rounding from skipping a tie.
+      const double reach = triRadius_[static_cast<size_t>(ti)] + bestDist;
+      if ((triCentre_[static_cast<size_t>(ti)] - p).squaredNorm() > reach * reach * (1 + 1e-9)) continue;
       const auto& t = (*tris_)[static_cast<size_t>(ti)];
-      if (excluded != NoSide &&
-          (sides_[t[0]] == excluded || sides_[t[1]] == excluded || sides_[t[2]] == excluded))
-        continue;
       if (normal) {
-        const Vec3 fn = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
-        const double len = fn.norm();
-        if (!(len > 0) || fn.dot(*normal) < cosMax * len) continue;
+        const double len = triNormalLength_[static_cast<size_t>(ti)];
+        if (!(len > 0) || triNormal_[static_cast<size_t>(ti)].dot(*normal) < cosMax * len) continue;
       }
       const auto w = closestOnTriangle(p, x[t[0]], x[t[1]], x[t[2]]);
       const Vec3 q = w[0] * x[t[0]] + w[1] * x[t[1]] + w[2] * x[t[2]];
       const double d = (q - p).squaredNorm();
-      if (d < best.dist2) best = {ti, w, q, d};
+      if (d < best.dist2) {
+        best = {ti, w, q, d};
+        bestDist = std::sqrt(d);
+      }
     }
   return best;
 }

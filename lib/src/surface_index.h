@@ -70,9 +70,20 @@ public:
 private:
   const std::vector<std::array<int, 3>>* tris_;
   std::vector<signed char> sides_;
+  /// Per triangle, bit e set when one of its vertices is on side e.
+  std::vector<unsigned char> triSides_;
   VertexTriangles around_;
   std::vector<char> boundary_;
   const Points* positions_ = nullptr;
+  /// Per triangle at the built positions: (b - a) x (c - a) and its length,
+  /// for the normal check (a query tests each of ~20 triangles; the target's
+  /// index serves every iteration of the registration).
+  Points triNormal_;
+  std::vector<double> triNormalLength_;
+  /// Per triangle at the built positions: centroid and the radius of the
+  /// sphere around it through the farthest corner.
+  Points triCentre_;
+  std::vector<double> triRadius_;
   /// trees_[e]: every vertex except those of side e (trees_[0]: all of them).
   std::array<std::unique_ptr<PointTree>, kSeamSideCount> trees_;
 };

@@ -1,0 +1,123 @@
+// Closest points on the surface (lib/src/surface_index.h): near the surface
+// they are the true closest points over every allowed triangle, seams and
+// normals respected.
+#include "surface_index.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+using namespace ft;
+
+namespace {
+
+struct Brute {
+  int tri = -1;
+  double dist2 = std::numeric_limits<double>::infinity();
+};
+
+// Every triangle the query may use: none with a vertex on the excluded side,
+// none facing away from `normal` by more than acos(cosMax).
+Brute bruteClosest(const Points& x, const std::vector<std::array<int, 3>>& tris, const std::vector<signed char>& sides,
+                   const Vec3& p, int side, const Vec3* normal, double cosMax) {
+  const int excluded = oppositeSide(side);
+  Brute b;
+  for (size_t i = 0; i < tris.size(); ++i) {
+    const auto& t = tris[i];
+    if (excluded != NoSide && (sides[t[0]] == excluded || sides[t[1]] == excluded || sides[t[2]] == excluded)) continue;
+    const Vec3 fn = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
+    if (normal && fn.dot(*normal) < cosMax * fn.norm()) continue;
+    const auto w = closestOnTriangle(p, x[t[0]], x[t[1]], x[t[2]]);
+    const double d = (w[0] * x[t[0]] + w[1] * x[t[1]] + w[2] * x[t[2]] - p).squaredNorm();
+    if (d < b.dist2) b = {static_cast<int>(i), d};
+  }
+  return b;
+}
+
+struct Sheet {
+  Landmarks lms;
+  Mesh mesh = test::slitFace(40, 48, &lms);
+  std::vector<std::array<int, 3>> tris = triangulate(mesh).tris;
+  Points normals = vertexNormals(mesh.positions, tris);
+  // The slit's lower copies (appended after the grid) are the lower lip, the
+  // row above the slit the upper lip.
+  std::vector<signed char> sides = [this] {
+    std::vector<signed char> s(mesh.vertexCount(), NoSide);
+    for (size_t v = 41 * 49; v < s.size(); ++v) s[v] = LowerLipSide;
+    const int row = static_cast<int>(std::lround(0.4 / 1.2 * 48));
+    for (int i = 0; i <= 40; ++i)
+      if (i / 40.0 > 0.3 && i / 40.0 < 0.7) s[static_cast<size_t>(row * 41 + i)] = UpperLipSide;
+    return s;
+  }();
+};
+
+}  // namespace
+
+TEST(SurfaceIndex, NearTheSurfaceItFindsTheClosestAllowedPoint) {
+  const Sheet s;
+  SurfaceIndex index(s.tris, s.sides, s.mesh.vertexCount());
+  index.build(s.mesh.positions);
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<size_t> vertex(0, s.mesh.vertexCount() - 1);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double edge = 1.0 / 40;
+  int checked = 0;
+  for (int q = 0; q < 400; ++q) {
+    const size_t v = vertex(rng);
+    // Off a vertex along its normal and sideways, by up to ~half an edge.
+    const Vec3 p = s.mesh.positions[v] + 0.5 * edge * (u(rng) * s.normals[v] + Vec3(u(rng), u(rng), 0));
+    const int side = q % 3 == 0 ? LowerLipSide : NoSide;
+    const Vec3* normal = q % 2 ? &s.normals[v] : nullptr;
+    const SurfaceHit h = index.closest(p, side, normal, 0.5);
+    const Brute b = bruteClosest(s.mesh.positions, s.tris, s.sides, p, side, normal, 0.5);
+    ASSERT_GE(h.tri, 0) << q;
+    EXPECT_NEAR(h.dist2, b.dist2, 1e-15) << q;
+    EXPECT_NEAR((h.point - p).squaredNorm(), h.dist2, 1e-15);
+    const auto& t = s.tris[static_cast<size_t>(h.tri)];
+    const Vec3 fromBary = h.bary[0] * s.mesh.positions[t[0]] + h.bary[1] * s.mesh.positions[t[1]] +
+                          h.bary[2] * s.mesh.positions[t[2]];
+    EXPECT_LT((fromBary - h.point).norm(), 1e-12);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 400);
+}
+
+TEST(SurfaceIndex, AQueryFromOneLipNeverLandsOnTheOther) {
+  const Sheet s;
+  SurfaceIndex index(s.tris, s.sides, s.mesh.vertexCount());
+  index.build(s.mesh.positions);
+  // Just below a lower-lip copy, 0.002 from it: from the upper lip's side the
+  // lower lip's triangles are off limits, however near.
+  for (size_t v = 41 * 49; v < s.mesh.vertexCount(); ++v) {
+    const Vec3 p = s.mesh.positions[v] - Vec3(0, 0.0005, 0);
+    const SurfaceHit free = index.closest(p, NoSide);
+    const SurfaceHit upper = index.closest(p, UpperLipSide);
+    ASSERT_GE(upper.tri, 0);
+    EXPECT_LT(free.dist2, 1e-6);
+    for (int k = 0; k < 3; ++k) EXPECT_NE(s.sides[s.tris[static_cast<size_t>(upper.tri)][k]], LowerLipSide) << v;
+    EXPECT_GT(upper.dist2, free.dist2);
+  }
+}
+
+TEST(SurfaceIndex, TrianglesFacingAwayAreNotMatched) {
+  const Sheet s;
+  SurfaceIndex index(s.tris, s.sides, s.mesh.vertexCount());
+  index.build(s.mesh.positions);
+  const size_t v = 20 * 41 + 20;  // mid-sheet
+  const Vec3 p = s.mesh.positions[v] + 0.01 * s.normals[v];
+  const Vec3 away = -s.normals[v];
+  EXPECT_GE(index.closest(p, NoSide, &s.normals[v], 0.5).tri, 0);
+  EXPECT_LT(index.closest(p, NoSide, &away, 0.5).tri, 0);  // every nearby triangle faces the other way
+  // Rebuilt at moved positions, it answers for those.
+  const SurfaceHit before = index.closest(p, NoSide, &s.normals[v], 0.5);
+  Points moved = s.mesh.positions;
+  for (Vec3& q : moved) q.z() += 1;
+  index.build(moved);
+  const SurfaceHit after = index.closest(p + Vec3(0, 0, 1), NoSide, &s.normals[v], 0.5);
+  EXPECT_EQ(after.tri, before.tri);
+  EXPECT_NEAR(after.dist2, before.dist2, 1e-15);
+  EXPECT_GT(index.closest(p, NoSide).dist2, 0.5);  // the old place is now 1 away
+}
