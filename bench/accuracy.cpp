@@ -2,16 +2,18 @@
 // (../shared/data/ict/targets), per expression group, and on harder variants
 // of each case made here: the target stretched along one axis (its truth
 // stretched with it), and every target landmark moved ~3 mm along the
-// surface. Prints one row per case, variant and method. Not part of ctest.
+// surface; optionally ("refined") the target subdivided to 4x its vertices.
+// Prints one row per case, variant and method. Not part of ctest.
 //
 //   build/bin/facetransfer_accuracy [--shared DIR] [--methods registration,vertex,cluster]
-//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,noise]
+//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,noise,refined]
 //                                   [--stiffness-start A] [--stiffness-end A] [--steps N]
 //                                   [--iterations N] [--landmark-weight W] [--motion-scale similarity|affine|auto]
 #include "facetransfer/base_model.h"
 #include "facetransfer/eval.h"
 #include "facetransfer/io.h"
 #include "facetransfer/transfer.h"
+#include "refine.h"
 
 #include <chrono>
 #include <cmath>
@@ -103,6 +105,19 @@ Case noisy(const Case& in, unsigned seed) {
   return c;
 }
 
+// The target midpoint-subdivided (x4 vertices, bench/refine.h), as a
+// production head is denser than the ICT cases: the original vertices keep
+// their indices, landmarks and truth, and only they are scored.
+Case refined(const Case& in) {
+  Case c = in;
+  c.name += "+refined";
+  const bench::Refined r = bench::midpointSplit(in.target);
+  c.target = r.mesh;
+  c.mask.resize(c.target.vertexCount(), 0);
+  for (auto& [name, t] : c.truth) t = bench::refineField(t, r);
+  return c;
+}
+
 struct Score {
   double err = 0, motion = 0;
   void add(double e, double m) { err += e, motion += m; }
@@ -182,7 +197,7 @@ int main(int argc, char** argv) {
     else if (a == "--motion-scale")
       gTuning.motionScale = v == "similarity" ? MotionScale::Similarity : v == "affine" ? MotionScale::Affine : MotionScale::Auto;
     else {
-      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,noise]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,noise,refined]\n", argv[0]);
       return 2;
     }
   }
@@ -205,6 +220,7 @@ int main(int argc, char** argv) {
         const Case v = variant == "stretch"      ? stretched(c, Vec3(1.0, 1.2, 1.0), variant)
                        : variant == "stretch-xy" ? stretched(c, Vec3(0.92, 1.18, 1.0), variant)
                        : variant == "noise"      ? noisy(c, 7)
+                       : variant == "refined"    ? refined(c)
                                                  : c;
         for (const auto& m : methods) run(base, bl, v, m);
       }
