@@ -21,6 +21,8 @@
 #include <Eigen/CholmodSupport>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <tuple>
 
 namespace ft {
 
@@ -82,6 +84,50 @@ SpMat bendingMatrix(size_t n, const std::vector<std::array<int, 3>>& tris) {
   return K + 0.0 * I;
 }
 
+// Spreads the low 21 bits of x to every third bit (Morton code).
+uint64_t spreadBits(uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffULL;
+  x = (x | x << 16) & 0x1f0000ff0000ffULL;
+  x = (x | x << 8) & 0x100f00f00f00f00fULL;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+  x = (x | x << 2) & 0x1249249249249249ULL;
+  return x;
+}
+
+// Up to `count` of the vertices with use[j], evenly spread: every k-th along
+// a Morton curve through their positions, which visits the surface patch by
+// patch, so the sample keeps the mesh's own vertex density. It depends on
+// the positions only, not on the vertex order. All of them (in index order)
+// when there are no more than `count`.
+std::vector<size_t> spreadSample(const Points& x, const std::vector<char>& use, size_t count) {
+  std::vector<size_t> all;
+  for (size_t j = 0; j < x.size(); ++j)
+    if (use[j]) all.push_back(j);
+  if (all.size() <= count) return all;
+  Eigen::AlignedBox3d box;
+  for (size_t j : all) box.extend(x[j]);
+  const Vec3 scale = ((1 << 21) - 1) * box.sizes().cwiseMax(1e-300).cwiseInverse();
+  std::vector<std::pair<uint64_t, size_t>> key;
+  key.reserve(all.size());
+  for (size_t j : all) {
+    const Vec3 q = (x[j] - box.min()).cwiseProduct(scale);
+    key.emplace_back(spreadBits(static_cast<uint64_t>(q.x())) | spreadBits(static_cast<uint64_t>(q.y())) << 1 |
+                         spreadBits(static_cast<uint64_t>(q.z())) << 2,
+                     j);
+  }
+  // Ties (two vertices in one Morton cell) by position, not by index.
+  std::sort(key.begin(), key.end(), [&](const auto& a, const auto& b) {
+    if (a.first != b.first) return a.first < b.first;
+    const Vec3 &p = x[a.second], &q = x[b.second];
+    return std::make_tuple(p.x(), p.y(), p.z(), a.second) < std::make_tuple(q.x(), q.y(), q.z(), b.second);
+  });
+  std::vector<size_t> out(count);
+  for (size_t i = 0; i < count; ++i) out[i] = key[i * key.size() / count].second;
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 }  // namespace
 
 Registration registerBaseToTarget(const RegistrationInput& bIn, const RegistrationInput& tIn,
@@ -130,9 +176,11 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   Registration out;
   Points X = B;  // the fitted base
   const double cosMax = std::cos(prm.maxNormalAngleDeg * M_PI / 180.0);
-  const size_t surfaceCount = static_cast<size_t>(std::count(targetOnSurface.begin(), targetOnSurface.end(), 1));
+  // The affine fit's target-to-base term: a spread sample of the target
+  // stands in for all of it, each sample weighing for the vertices it skips.
+  const std::vector<size_t> targetSample = spreadSample(T, targetOnSurface, std::max<size_t>(prm.affineTargetSamples, 1));
   const double targetWeight =
-      prm.targetTermWeight * static_cast<double>(n) / static_cast<double>(std::max<size_t>(surfaceCount, 1));
+      prm.targetTermWeight * static_cast<double>(n) / static_cast<double>(std::max<size_t>(targetSample.size(), 1));
   // Only base vertices on the given triangles take part (a base's teeth or
   // eyeballs are left out of the face's fit by passing the face's triangles).
   std::vector<char> baseOnSurface(n, 0);
@@ -149,7 +197,10 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     const Points xNormals = vertexNormals(X, btris);
     parallelFor(n, [&](size_t i) { bh[i] = targetIndex.closest(X[i], bSide[i], &xNormals[i], cosMax); }, 512);
     if (targetSide)
-      parallelFor(m, [&](size_t j) { th[j] = baseIndex.closest(T[j], tSide[j], &targetNormals[j], cosMax); }, 512);
+      parallelFor(targetSample.size(), [&](size_t s) {
+        const size_t j = targetSample[s];
+        th[j] = baseIndex.closest(T[j], tSide[j], &targetNormals[j], cosMax);
+      }, 512);
     std::vector<double> bd;
     for (size_t i = 0; i < n; ++i) {
       const SurfaceHit& h = bh[i];
@@ -157,7 +208,8 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
                normalsAgree(xNormals[i], hitNormal(targetNormals, ttris[static_cast<size_t>(h.tri)], h.bary), cosMax);
       if (bOk[i]) bd.push_back(std::sqrt(h.dist2));
     }
-    for (size_t j = 0; j < m && targetSide; ++j) {
+    for (size_t s = 0; s < targetSample.size() && targetSide; ++s) {
+      const size_t j = targetSample[s];
       const SurfaceHit& h = th[j];
       tOk[j] = targetOnSurface[j] && h.tri >= 0 && !baseIndex.onBoundary(h) &&
                normalsAgree(targetNormals[j], hitNormal(xNormals, btris[static_cast<size_t>(h.tri)], h.bary), cosMax);
@@ -165,7 +217,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     reject = std::max(4.0 * median(bd), 1e-3);
     for (size_t i = 0; i < n; ++i)
       if (bOk[i] && bh[i].dist2 > reject * reject) bOk[i] = 0;
-    for (size_t j = 0; j < m; ++j)
+    for (size_t j : targetSample)
       if (tOk[j] && th[j].dist2 > reject * reject) tOk[j] = 0;
   };
 
@@ -187,7 +239,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     auto hom = [](const Vec3& p) { return Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0); };
     for (size_t i = 0; i < n; ++i)
       if (bOk[i]) add(hom(B[i]), bh[i].point, 1.0);
-    for (size_t j = 0; j < m; ++j)
+    for (size_t j : targetSample)
       if (tOk[j]) {
         const auto& t = btris[static_cast<size_t>(th[j].tri)];
         const auto& l = th[j].bary;

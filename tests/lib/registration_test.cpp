@@ -201,3 +201,29 @@ TEST(Registration, ATargetExportedInsideOutGivesTheSameResult) {
   for (size_t v = 0; v < a.size(); ++v) worst = std::max(worst, (a[v] - b[v]).norm());
   EXPECT_LT(worst, 1e-9);
 }
+
+TEST(Registration, AffineFitOnASpreadSampleOfTheTargetStillRecoversTheCorrespondence) {
+  // 150 of the target's ~700 vertices give the affine fit's target term, as
+  // 20k of a 100k head's do by default. The sample is picked by position, so
+  // the result does not depend on the vertex order.
+  const SlitPair p;
+  Settings s = registration();
+  s.registration.affineTargetSamples = 150;
+  const TransferSetup sampled(p.base, p.bl, p.target, p.tl, s);
+  EXPECT_LT(correspondenceError(p, sampled.correspondence()), 0.03);
+
+  const auto perm = test::permutation(p.target.vertexCount(), 5);
+  const Mesh shuffled = test::permuted(p.target, perm);
+  Landmarks sl = p.tl;
+  for (int& v : sl.vertex) v = perm[static_cast<size_t>(v)];
+  sl.forehead = perm[static_cast<size_t>(sl.forehead)];
+  sl.chin = perm[static_cast<size_t>(sl.chin)];
+  Points d(p.base.vertexCount());
+  for (size_t v = 0; v < d.size(); ++v) d[v] = Vec3(0, 0.03 * p.base.positions[v].x(), 0);
+  const Points a = sampled.transferDisplacement(d);
+  const Points b = TransferSetup(p.base, p.bl, shuffled, sl, s).transferDisplacement(d);
+  double worst = 0;
+  for (size_t v = 0; v < a.size(); ++v) worst = std::max(worst, (a[v] - b[static_cast<size_t>(perm[v])]).norm());
+  // The same sample whatever the order (a sample by index would differ by ~2e-4).
+  EXPECT_LT(worst, 1e-9) << worst;
+}

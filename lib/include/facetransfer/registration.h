@@ -45,6 +45,11 @@ struct RegistrationParams {
   /// target vertex, relative to the base-to-target ones after both are
   /// normalized by vertex count).
   double targetTermWeight = 1;
+  /// At most this many target vertices, spread evenly over the surface, give
+  /// that term (it fits 12 unknowns; a 100k target would otherwise ask 100k
+  /// closest points in each affine iteration). Every target vertex still
+  /// gets its own correspondence at the end.
+  size_t affineTargetSamples = 20000;
   /// Displacement sizing for MotionScale::Auto (see shapeAwareMotion).
   double motionDeadZone = 0.06, motionFullAt = 0.12;
   /// Closest points whose normals differ by more than this are ignored.
