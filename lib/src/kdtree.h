@@ -31,6 +31,23 @@ public:
     for (size_t i = 0; i < found; ++i) ids[i] = cloud_.ids[idx[i]];
     return found;
   }
+  /// As nearest, over the points whose id `keep(id)` accepts: the same as
+  /// a tree built on those points alone (up to the order of equal distances),
+  /// so one tree serves queries that each leave out a different subset.
+  template <class Keep>
+  size_t nearestWhere(const Vec3& q, size_t k, int* ids, double* d2, Keep keep) const {
+    if (!tree_ || k == 0) return 0;
+    uint32_t small[16];
+    std::vector<uint32_t> large(k > 16 ? k : 0);
+    uint32_t* idx = k > 16 ? large.data() : small;
+    nanoflann::KNNResultSet<double, uint32_t> inner(k);
+    inner.init(idx, d2);
+    Filtered<Keep> result{inner, cloud_.ids, keep};
+    tree_->findNeighbors(result, q.data(), nanoflann::SearchParams());
+    const size_t found = inner.size();
+    for (size_t i = 0; i < found; ++i) ids[i] = cloud_.ids[idx[i]];
+    return found;
+  }
   int nearest(const Vec3& q) const {
     int id = -1;
     double d2;
@@ -39,6 +56,17 @@ public:
   }
 
 private:
+  // nanoflann's k-nearest result set, passed only the points to keep.
+  template <class Keep>
+  struct Filtered {
+    nanoflann::KNNResultSet<double, uint32_t>& inner;
+    const std::vector<int>& ids;
+    Keep& keep;
+    double worstDist() const { return inner.worstDist(); }
+    bool full() const { return inner.full(); }
+    size_t size() const { return inner.size(); }
+    bool addPoint(double dist, uint32_t index) { return !keep(ids[index]) || inner.addPoint(dist, index); }
+  };
   struct Cloud {
     Points pts;
     std::vector<int> ids;

@@ -278,7 +278,19 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
         if (baseIndex.boundary()[i]) w[i] += prm.boundaryWeight;
     SpMat H = alpha * K;
     for (size_t i = 0; i < n; ++i) H.coeffRef(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) += w[i];
-    if (step == 0) solver.analyzePattern(H);
+    if (step == 0) {
+      // Nested dissection (METIS) orders the bending system of the 11k ICT
+      // base with 1.36e8 flops per factorization against AMD's 2.17e8
+      // (CHOLMOD's default pick), and each of the steps factorizes it anew.
+      // Without METIS in CHOLMOD the analysis fails and CHOLMOD chooses.
+      solver.cholmod().nmethods = 1;
+      solver.cholmod().method[0].ordering = CHOLMOD_METIS;
+      solver.analyzePattern(H);
+      if (solver.cholmod().status != CHOLMOD_OK) {
+        solver.cholmod().nmethods = 0;
+        solver.analyzePattern(H);
+      }
+    }
     solver.factorize(H);
     if (solver.info() != Eigen::Success) throw NumericalError("the registration system could not be factorized");
 

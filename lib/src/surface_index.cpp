@@ -155,31 +155,32 @@ void SurfaceIndex::build(const Points& positions) {
     for (int k = 0; k < 3; ++k) r2 = std::max(r2, (positions[static_cast<size_t>(tris[t][k])] - triCentre_[t]).squaredNorm());
     triRadius_[t] = std::sqrt(r2);
   }
-  for (int e = 0; e < kSeamSideCount; ++e) {
-    Points pts;
-    std::vector<int> ids;
-    pts.reserve(positions.size());
-    ids.reserve(positions.size());
-    for (size_t v = 0; v < positions.size(); ++v) {
-      if (around_.start[v] == around_.start[v + 1]) continue;  // not on any triangle
-      if (e != NoSide && sides_[v] == e) continue;
-      pts.push_back(positions[v]);
-      ids.push_back(static_cast<int>(v));
-    }
-    trees_[static_cast<size_t>(e)] = std::make_unique<PointTree>(std::move(pts), std::move(ids));
+  // One tree for every side: a query leaves out the excluded side's points
+  // as it searches (PointTree::nearestWhere), which costs less than building
+  // a tree per side (7 of them, rebuilt at each affine iteration for the base).
+  Points pts;
+  std::vector<int> ids;
+  pts.reserve(positions.size());
+  ids.reserve(positions.size());
+  for (size_t v = 0; v < positions.size(); ++v) {
+    if (around_.start[v] == around_.start[v + 1]) continue;  // not on any triangle
+    pts.push_back(positions[v]);
+    ids.push_back(static_cast<int>(v));
   }
+  tree_ = std::make_unique<PointTree>(std::move(pts), std::move(ids));
 }
 
 SurfaceHit SurfaceIndex::closest(const Vec3& p, int side, const Vec3* normal, double cosMax) const {
   const int excluded = oppositeSide(side);
-  const PointTree& tree = *trees_[static_cast<size_t>(excluded)];
   const Points& x = *positions_;
   // On a face mesh the closest surface point lies on a triangle around one of
   // the few nearest vertices.
   constexpr size_t K = 8;
   int ids[K];
   double d2[K];
-  const size_t found = tree.nearest(p, K, ids, d2);
+  const size_t found = excluded == NoSide
+                           ? tree_->nearest(p, K, ids, d2)
+                           : tree_->nearestWhere(p, K, ids, d2, [&](int v) { return sides_[static_cast<size_t>(v)] != excluded; });
   SurfaceHit best;
   best.dist2 = std::numeric_limits<double>::infinity();
   // The nearest vertices are neighbours, so their fans overlap: each

@@ -84,8 +84,8 @@ private:
   /// sphere around it through the farthest corner.
   Points triCentre_;
   std::vector<double> triRadius_;
-  /// trees_[e]: every vertex except those of side e (trees_[0]: all of them).
-  std::array<std::unique_ptr<PointTree>, kSeamSideCount> trees_;
+  /// Every vertex on a triangle.
+  std::unique_ptr<PointTree> tree_;
 };
 
 }  // namespace ft
