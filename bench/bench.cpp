@@ -12,7 +12,7 @@
 //
 //   build/bin/facetransfer_bench [--shared DIR] [--runs K] [--targets A,B,..]
 //       [--base ict|ict:ss] [--exact-max N] [--registration-max N]
-//       [--threads SPEC] [--frame-eval] [--write-target SPEC DIR]
+//       [--threads SPEC] [--frame-eval] [--frame-target SPEC] [--write-target SPEC DIR]
 #include "facetransfer/base_model.h"
 #include "facetransfer/gltf_io.h"
 #include "facetransfer/io.h"
@@ -21,6 +21,7 @@
 #include "facetransfer/sequence.h"
 #include "facetransfer/threads.h"
 #include "facetransfer/transfer.h"
+#include "refine.h"
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -39,6 +40,7 @@
 #include <unordered_map>
 
 using namespace ft;
+using namespace ft::bench;
 namespace fs = std::filesystem;
 
 namespace {
@@ -77,83 +79,6 @@ Timing medianSeconds(int runs, Fn&& fn) {
   return {t[t.size() / 2].first, t[t.size() / 2].second};
 }
 
-// A refined mesh and, for each vertex past the original ones, the original
-// vertices it is the mean of: the same rule refines any per-vertex field.
-struct Refined {
-  Mesh mesh;
-  std::vector<std::vector<int>> parents;
-};
-
-Refined midpointSplit(const Mesh& m) {
-  const Triangulation t = triangulate(m);
-  Refined r;
-  r.mesh.name = m.name;
-  r.mesh.positions = m.positions;
-  std::map<std::pair<int, int>, int> mid;
-  auto midpoint = [&](int a, int b) {
-    const auto key = std::minmax(a, b);
-    auto it = mid.find(key);
-    if (it != mid.end()) return it->second;
-    r.mesh.positions.push_back(0.5 * (m.positions[a] + m.positions[b]));
-    r.parents.push_back({a, b});
-    return mid[key] = static_cast<int>(r.mesh.positions.size()) - 1;
-  };
-  for (const auto& tri : t.tris) {
-    const int ab = midpoint(tri[0], tri[1]), bc = midpoint(tri[1], tri[2]), ca = midpoint(tri[2], tri[0]);
-    r.mesh.addPolygon({tri[0], ab, ca});
-    r.mesh.addPolygon({ab, tri[1], bc});
-    r.mesh.addPolygon({ca, bc, tri[2]});
-    r.mesh.addPolygon({ab, bc, ca});
-  }
-  return r;
-}
-
-Refined sqrt3Split(const Mesh& m) {
-  const Triangulation t = triangulate(m);
-  Refined r;
-  r.mesh.name = m.name;
-  r.mesh.positions = m.positions;
-  const int n = static_cast<int>(m.positions.size());
-  std::unordered_map<uint64_t, int> triOfEdge;  // directed edge a->b -> its triangle
-  triOfEdge.reserve(t.tris.size() * 3);
-  auto key = [](int a, int b) { return (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b); };
-  for (size_t i = 0; i < t.tris.size(); ++i) {
-    const auto& tri = t.tris[i];
-    r.mesh.positions.push_back((m.positions[tri[0]] + m.positions[tri[1]] + m.positions[tri[2]]) / 3);
-    r.parents.push_back({tri[0], tri[1], tri[2]});
-    for (int k = 0; k < 3; ++k) triOfEdge.emplace(key(tri[k], tri[(k + 1) % 3]), static_cast<int>(i));
-  }
-  for (size_t i = 0; i < t.tris.size(); ++i) {
-    const auto& tri = t.tris[i];
-    const int c = n + static_cast<int>(i);
-    for (int k = 0; k < 3; ++k) {
-      const int a = tri[k], b = tri[(k + 1) % 3];
-      const auto twin = triOfEdge.find(key(b, a));
-      // Each side of a flipped edge gives one triangle, a boundary edge keeps its own.
-      if (twin != triOfEdge.end()) r.mesh.addPolygon({a, n + twin->second, c});
-      else r.mesh.addPolygon({a, b, c});
-    }
-  }
-  return r;
-}
-
-Points refineField(const Points& p, const Refined& r) {
-  Points out = p;
-  out.reserve(p.size() + r.parents.size());
-  for (const auto& par : r.parents) {
-    Vec3 s = Vec3::Zero();
-    for (int v : par) s += p[v];
-    out.push_back(s / static_cast<double>(par.size()));
-  }
-  return out;
-}
-
-Refined refine(const Mesh& m, char op) {
-  if (op == 'm') return midpointSplit(m);
-  if (op == 's') return sqrt3Split(m);
-  throw std::runtime_error(std::string("unknown refinement '") + op + "' (use m or s)");
-}
-
 std::string opsOf(const std::string& spec) {
   const auto c = spec.find(':');
   return c == std::string::npos ? "" : spec.substr(c + 1);
@@ -189,6 +114,7 @@ struct Options {
   size_t exactMax = 130000, registrationMax = 400000, bruteMax = 40000;
   std::string threads;  ///< a target spec for the 1- vs 2-thread rows
   bool frameEval = false;
+  std::string frameTarget = "dense:m";
   std::string tmp;
 };
 
@@ -311,18 +237,33 @@ void benchTarget(const Options& o, const std::string& spec) {
   pr.row("transfer all 53 poses", n, tPoses);
 
   // A 1000-frame weight animation: three poses overlapping at a time.
-  Points frame;
+  auto weightsAt = [&](size_t f, std::vector<double>& w) {
+    w.assign(poses.size(), 0.0);
+    for (size_t k = 0; k < 3; ++k) w[(f / 40 + k * 7) % w.size()] = 0.5 + 0.5 * std::sin(0.05 * double(f) + double(k));
+  };
+  // The bake: float frames (what a point cache or a GPU buffer stores),
+  // made 32 at a time into one reused buffer and handed on, as a writer
+  // would take them. The checksum reads one vertex of every frame.
   double checksum = 0;
-  std::vector<double> w(poses.size(), 0.0);
   const Timing tBake = medianSeconds(heavyRuns, [&] {
-    for (int f = 0; f < 1000; ++f) {
-      std::fill(w.begin(), w.end(), 0.0);
-      for (int k = 0; k < 3; ++k) w[(f / 40 + k * 7) % w.size()] = 0.5 + 0.5 * std::sin(0.05 * f + k);
+    checksum = 0;
+    bakeSequence(target.positions, poses, 1000, weightsAt, [&](size_t first, size_t count, const float* xyz) {
+      for (size_t k = 0; k < count; ++k) checksum += xyz[3 * (n * k + (first + k) % n)];
+    });
+  });
+  pr.row("bake 1000 frames (3 active), float", n, tBake, fmt("checksum %.6g", checksum));
+  // The same frames one at a time in double, as the app's timeline makes them.
+  Points frame;
+  std::vector<double> w;
+  const Timing tFrames = medianSeconds(heavyRuns, [&] {
+    checksum = 0;
+    for (size_t f = 0; f < 1000; ++f) {
+      weightsAt(f, w);
       evaluateFrame(target.positions, poses, w, frame);
       checksum += frame[f % n].x();
     }
   });
-  pr.row("bake 1000 frames (3 poses active)", n, tBake, fmt("checksum %.6g", checksum));
+  pr.row("1000 x evaluateFrame (3 active)", n, tFrames, fmt("checksum %.6g", checksum));
 
   std::vector<std::string> names;
   for (const auto& p : base.poses) names.push_back(p.name);
@@ -332,7 +273,7 @@ void benchTarget(const Options& o, const std::string& spec) {
   ObjSequenceOptions so;
   const Timing tSeq = medianSeconds(1, [&] {
     writeObjSequence(o.tmp + "/seq", target, 100, [&](size_t f, Points& p) {
-      std::fill(w.begin(), w.end(), 0.0);
+      w.assign(poses.size(), 0.0);
       w[f % w.size()] = 1;
       evaluateFrame(target.positions, poses, w, p);
     }, so);
@@ -370,34 +311,39 @@ void benchThreads(const Options& o, const std::string& spec) {
   }
 }
 
-// The app's timeline: one frame of the target from transferred poses.
+// The app's timeline: one frame of a 100k target (dense:m, as in the
+// table's 105k column) from the transferred poses, the way the app asks for
+// it (TransferSetup::evaluateFrame) and as the plain sum of transferred
+// poses (evaluateFrame), which it must equal.
 void benchFrameEval(const Options& o) {
   const BaseModel base = loadBaseObjFolder(o.shared + "/base/neutral.obj", o.shared + "/base/shapes");
   const Landmarks bl = readLandmarks(o.shared + "/base/landmarks.json", base.neutral);
-  // A ~45k face: the ICT base itself midpoint-subdivided, as a target.
-  const Mesh target = refine(base.neutral, 'm').mesh;
-  Printer pr{"ict", "ict:m"};
+  Landmarks tl;
+  std::string lmFile;
+  const Mesh target = makeTarget(o.shared, o.frameTarget, tl, lmFile);
+  Printer pr{"ict", o.frameTarget};
   Settings vs;
   vs.method = Method::Vertex;
-  const TransferSetup setup(base.neutral, bl, target, bl, vs);
+  const TransferSetup setup(base.neutral, bl, target, tl, vs);
   const std::vector<Points> poses = transferPoses(setup, base);
-  Points out;
+  Points out, plain;
   for (int active : {3, 53}) {
     std::vector<double> w(poses.size(), 0.0);
-    for (int k = 0; k < active; ++k) w[k] = 0.3 + 0.01 * k;
-    const Timing t = medianSeconds(201, [&] { evaluateFrame(target.positions, poses, w, out); });
-    pr.row(active == 3 ? "evaluate 1 frame, 3 poses active" : "evaluate 1 frame, all 53 active", target.vertexCount(),
-           t, fmt("%.2f ms (target <= 5 ms)", 1e3 * t));
+    for (int k = 0; k < active; ++k) w[static_cast<size_t>(k)] = 0.3 + 0.01 * k;
+    const Timing t = medianSeconds(201, [&] { setup.evaluateFrame(target.positions, base, poses, w, out); });
+    const Timing tp = medianSeconds(201, [&] { evaluateFrame(target.positions, poses, w, plain); });
+    double diff = 0, motion = 0;
+    for (size_t v = 0; v < out.size(); ++v) {
+      diff = std::max(diff, (out[v] - plain[v]).norm());
+      motion = std::max(motion, (plain[v] - target.positions[v]).norm());
+    }
+    const std::string label = std::to_string(active) + " active";
+    pr.row(("app frame, " + label).c_str(), target.vertexCount(), t,
+           fmt("%.2f ms (%.2f ms CPU; target <= 5 ms)", 1e3 * t.wall, 1e3 * t.cpu) +
+               fmt(", max difference %.1e of the motion", diff / motion));
+    pr.row(("sum of transferred, " + label).c_str(), target.vertexCount(), tp,
+           fmt("%.2f ms (%.2f ms CPU)", 1e3 * tp.wall, 1e3 * tp.cpu));
   }
-  // Without precomputed poses: the base frame mapped by the sparse product.
-  Points disp(base.neutral.vertexCount(), Vec3::Zero());
-  const Timing t = medianSeconds(201, [&] {
-    std::fill(disp.begin(), disp.end(), Vec3::Zero());
-    for (size_t i = 0; i < base.poses.size(); ++i)
-      for (size_t v = 0; v < disp.size(); ++v) disp[v] += 0.3 * base.poses[i].displacement[v];
-    out = setup.transferDisplacement(disp);
-  });
-  pr.row("evaluate 1 frame, base sum + product", target.vertexCount(), t, fmt("%.2f ms, all 53 active", 1e3 * t));
 }
 
 // Runs fn in a child process so its peak memory is its own.
@@ -444,12 +390,13 @@ int main(int argc, char** argv) {
     else if (a == "--registration-max" && more) o.registrationMax = std::strtoul(argv[++i], nullptr, 10);
     else if (a == "--threads" && more) o.threads = argv[++i];
     else if (a == "--frame-eval") o.frameEval = true;
+    else if (a == "--frame-target" && more) o.frameTarget = argv[++i];
     else if (a == "--write-target" && i + 2 < argc) writeSpec = argv[++i], writeDir = argv[++i];
     else {
       std::printf(
           "usage: facetransfer_bench [--shared DIR] [--runs K] [--targets remesh,dense,dense:m,...]\n"
           "         [--base ict|ict:ss] [--exact-max N] [--registration-max N] [--threads SPEC]\n"
-          "         [--frame-eval] [--write-target SPEC DIR]\n"
+          "         [--frame-eval] [--frame-target SPEC] [--write-target SPEC DIR]\n"
           "  a target SPEC is remesh|dense|moved, refined by ':' then m (midpoint, x4) and s (sqrt3, x3)\n"
           "  an empty --targets \"\" skips the per-size rows\n");
       return 2;
