@@ -13,14 +13,34 @@
 
 namespace ft {
 
+std::vector<double> ClipKeys::valuesAt(double s) const {
+  std::vector<double> v(poses.size(), 0.0);
+  if (times.empty() || weights.size() != times.size()) return v;
+  // As sequence.h's keyBlendAt: hold the ends, blend (or step) in between.
+  const auto hi = std::upper_bound(times.begin(), times.end(), s);
+  if (hi == times.begin() || hi == times.end()) {
+    const auto& row = hi == times.begin() ? weights.front() : weights.back();
+    for (size_t c = 0; c < v.size() && c < row.size(); ++c) v[c] = row[c];
+    return v;
+  }
+  const size_t k1 = static_cast<size_t>(hi - times.begin()), k0 = k1 - 1;
+  const double alpha = step ? 0.0 : (s - times[k0]) / (times[k1] - times[k0]);
+  const size_t n = std::min({v.size(), weights[k0].size(), weights[k1].size()});
+  for (size_t c = 0; c < n; ++c) v[c] = (1 - alpha) * weights[k0][c] + alpha * weights[k1][c];
+  return v;
+}
+
 double Clip::easeInSeconds() const {
   const double len = std::max(0.0, end - start);
-  return std::clamp(easeIn < 0 ? 0.25 * len : easeIn, 0.0, len);
+  // An animation has its own curves: no ramp unless one is asked for.
+  const double automatic = isAnimation() ? 0.0 : 0.25 * len;
+  return std::clamp(easeIn < 0 ? automatic : easeIn, 0.0, len);
 }
 
 double Clip::easeOutSeconds() const {
   const double len = std::max(0.0, end - start);
-  return std::clamp(easeOut < 0 ? 0.25 * len : easeOut, 0.0, len - easeInSeconds());
+  const double automatic = isAnimation() ? 0.0 : 0.25 * len;
+  return std::clamp(easeOut < 0 ? automatic : easeOut, 0.0, len - easeInSeconds());
 }
 
 double Clip::weightAt(double t) const {
@@ -40,15 +60,36 @@ double Timeline::duration() const {
   return d;
 }
 
+void Clip::addWeightsAt(double t, const std::vector<std::string>& poseNames, std::vector<double>& w) const {
+  const double envelope = weightAt(t);
+  if (envelope == 0) return;
+  if (!isAnimation()) {
+    for (size_t i = 0; i < poseNames.size(); ++i)
+      if (poseNames[i] == pose) w[i] += envelope;  // METHOD.md §5: overlapping poses add
+    return;
+  }
+  const std::vector<double> v = keys.valuesAt(offset + (t - start));
+  for (size_t c = 0; c < keys.poses.size(); ++c) {
+    if (v[c] == 0) continue;
+    for (size_t i = 0; i < poseNames.size(); ++i)
+      if (poseNames[i] == keys.poses[c]) w[i] += envelope * v[c];
+  }
+}
+
 std::vector<double> Timeline::weightsAt(double t, const std::vector<std::string>& poseNames) const {
   std::vector<double> w(poseNames.size(), 0.0);
-  for (const auto& c : clips) {
-    const double cw = c.weightAt(t);
-    if (cw == 0) continue;
-    for (size_t i = 0; i < poseNames.size(); ++i)
-      if (poseNames[i] == c.pose) w[i] += cw;  // METHOD.md §5: overlapping poses add
-  }
+  for (const auto& c : clips) c.addWeightsAt(t, poseNames, w);
   return w;
+}
+
+Clip animationClip(const std::string& name, ClipKeys keys, double start) {
+  Clip c;
+  c.pose = name;
+  c.start = start;
+  // A one-key animation still needs a clip one can see and grab.
+  c.end = start + std::max(keys.duration(), 1.0 / 30);
+  c.keys = std::move(keys);
+  return c;
 }
 
 std::vector<double> Timeline::keyTimes() const {
@@ -58,11 +99,60 @@ std::vector<double> Timeline::keyTimes() const {
     k.push_back(c.start + c.easeInSeconds());
     k.push_back(c.end - c.easeOutSeconds());
     k.push_back(c.end);
+    for (double s : c.keys.times)
+      if (c.timeOfKey(s) > c.start && c.timeOfKey(s) < c.end) k.push_back(c.timeOfKey(s));
   }
   std::sort(k.begin(), k.end());
   k.erase(std::unique(k.begin(), k.end()), k.end());
   return k;
 }
+
+namespace {
+
+// An animation clip's "keys": {"poses": [...], "times": [...], "weights": [[...], ...], "step": false}.
+ClipKeys parseClipKeys(const nlohmann::json& j, const std::string& file, const std::string& where) {
+  using nlohmann::json;
+  auto fail = [&](const std::string& problem) { throw InputError(file, where + ": keys: " + problem); };
+  if (!j.is_object()) fail("must be an object");
+  const auto poses = j.find("poses"), times = j.find("times"), weights = j.find("weights");
+  if (poses == j.end() || !poses->is_array() || poses->empty()) fail("'poses' must be a list of pose names");
+  if (times == j.end() || !times->is_array() || times->empty()) fail("'times' must be a list of seconds");
+  if (weights == j.end() || !weights->is_array()) fail("'weights' must be a list of rows");
+  if (static_cast<double>(times->size()) * static_cast<double>(poses->size()) > kMaxClipKeyValues)
+    fail("more than " + std::to_string(static_cast<long>(kMaxClipKeyValues)) + " weights");
+  if (weights->size() != times->size())
+    fail(std::to_string(weights->size()) + " rows of weights for " + std::to_string(times->size()) + " times");
+  ClipKeys k;
+  for (const json& p : *poses) {
+    if (!p.is_string()) fail("'poses' must be a list of pose names");
+    k.poses.push_back(p.get<std::string>());
+    if (std::find(k.poses.begin(), k.poses.end() - 1, k.poses.back()) != k.poses.end() - 1)
+      fail("pose '" + k.poses.back() + "' is listed twice");
+  }
+  for (const json& t : *times) {
+    if (!t.is_number()) fail("'times' must be a list of seconds");
+    const double x = t.get<double>();
+    if (!(x >= 0 && x <= kMaxTimelineSeconds)) fail("times must be within 0.." + std::to_string(static_cast<int>(kMaxTimelineSeconds)) + " seconds");
+    if (!k.times.empty() && !(x > k.times.back())) fail("times must increase (key " + std::to_string(k.times.size() + 1) + ")");
+    k.times.push_back(x);
+  }
+  for (const json& row : *weights) {
+    const std::string key = "key " + std::to_string(k.weights.size() + 1);
+    if (!row.is_array() || row.size() != k.poses.size())
+      fail(key + " needs " + std::to_string(k.poses.size()) + " weights, one per pose");
+    std::vector<double> r;
+    r.reserve(row.size());
+    for (const json& w : row) {
+      if (!w.is_number() || !(std::abs(w.get<double>()) <= kMaxClipWeight)) fail(key + ": weights must be numbers within -100..100");
+      r.push_back(w.get<double>());
+    }
+    k.weights.push_back(std::move(r));
+  }
+  k.step = j.value("step", false);
+  return k;
+}
+
+}  // namespace
 
 Timeline parseTimeline(const std::string& text, const std::string& file) {
   using nlohmann::json;
@@ -96,6 +186,13 @@ Timeline parseTimeline(const std::string& text, const std::string& file) {
         clip.easeIn = c.value("ease_in", -1.0);
         clip.easeOut = c.value("ease_out", -1.0);
         clip.step = c.value("step", false);
+        if (c.contains("keys")) {
+          clip.keys = parseClipKeys(c["keys"], file, where + " (" + clip.pose + ")");
+          clip.offset = c.value("offset", 0.0);
+          if (!(clip.offset >= 0 && clip.offset <= kMaxTimelineSeconds))
+            throw InputError(file, where + " (" + clip.pose + "): 'offset' must be within 0.." +
+                                       std::to_string(static_cast<int>(kMaxTimelineSeconds)) + " seconds");
+        }
         if (!std::isfinite(clip.start) || !std::isfinite(clip.end) || !(clip.end > clip.start))
           throw InputError(file, where + " (" + clip.pose + "): 'end' must be after 'start'");
         // Sampling goes from 0 to the last end at every frame, and glTF keys
@@ -135,6 +232,10 @@ std::string timelineToJson(const Timeline& t) {
     if (c.easeIn >= 0) e["ease_in"] = c.easeIn;
     if (c.easeOut >= 0) e["ease_out"] = c.easeOut;
     if (c.step) e["step"] = true;
+    if (c.isAnimation()) {
+      e["offset"] = c.offset;
+      e["keys"] = {{"poses", c.keys.poses}, {"times", c.keys.times}, {"weights", c.keys.weights}, {"step", c.keys.step}};
+    }
     j["clips"].push_back(e);
   }
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
