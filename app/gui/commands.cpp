@@ -2,11 +2,12 @@
 
 namespace ftgui {
 
-SetPointCommand::SetPointCommand(Project* project, Model model, int point, int vertex)
+SetPointCommand::SetPointCommand(Project* project, Model model, int point, int vertex, const QString& text)
     : project_(project), model_(model), point_(point), old_(project->points(model)[point]),
       new_(vertex) {
-  setText(vertex < 0 ? QObject::tr("Clear %1").arg(pointName(point))
-                     : QObject::tr("Place %1").arg(pointName(point)));
+  if (!text.isEmpty()) setText(text);
+  else setText(vertex < 0 ? QObject::tr("Clear %1").arg(pointName(point))
+                          : QObject::tr("Place %1").arg(pointName(point)));
 }
 
 void SetPointCommand::undo() { project_->setPoint(model_, point_, old_); }

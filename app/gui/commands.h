@@ -6,10 +6,11 @@
 
 namespace ftgui {
 
-/// Places (or clears, vertex -1) one of the 16 points of a model.
+/// Places (or clears, vertex -1) one of the 16 points of a model. `text`
+/// names the step in the Edit menu ("Place forehead" when empty).
 class SetPointCommand : public QUndoCommand {
 public:
-  SetPointCommand(Project* project, Model model, int point, int vertex);
+  SetPointCommand(Project* project, Model model, int point, int vertex, const QString& text = QString());
   void undo() override;
   void redo() override;
 

@@ -101,6 +101,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   heatmapStatus_ = new QLabel;
   heatmapStatus_->setObjectName(QStringLiteral("heatmapStatus"));
   statusBar()->addPermanentWidget(heatmapStatus_);
+  hoverStatus_ = new QLabel;
+  hoverStatus_->setObjectName(QStringLiteral("hoverStatus"));
+  // A long match description must not widen the window: it is elided to this.
+  hoverStatus_->setMaximumWidth(560);
+  statusBar()->addPermanentWidget(hoverStatus_);
 
   // Autosave every 30 s while modified, and shortly after each edit.
   autosaveTimer_.setInterval(30000);
@@ -154,7 +159,13 @@ void MainWindow::buildPanels() {
       }
       landmarks_->place(v);
     });
+    connect(views_[i], &MeshView::landmarkDragged, this, [this, i](int point, int v) {
+      project_.undoStack()->push(
+          new SetPointCommand(&project_, Model(i), point, v, tr("Move %1").arg(pointName(point))));
+    });
   }
+  views_[1]->setHoverEnabled(true);
+  connect(views_[1], &MeshView::vertexHovered, this, &MainWindow::onTargetHovered);
   views_[0]->setTitle(tr("Base"));
   views_[1]->setTitle(tr("Target"));
 
@@ -501,7 +512,13 @@ void MainWindow::buildMenus() {
   pickAction_ = new QAction(tr("Pick landmarks"), this);
   pickAction_->setCheckable(true);
   pickAction_->setChecked(true);
-  pickAction_->setToolTip(tr("A click on the model places the current landmark"));
+  pickAction_->setToolTip(tr("A click on the model places the current landmark; a placed one can be dragged"));
+  connect(pickAction_, &QAction::toggled, this, [this](bool on) {
+    views_[0]->setLandmarkDragEnabled(on);
+    views_[1]->setLandmarkDragEnabled(on);
+  });
+  views_[0]->setLandmarkDragEnabled(true);
+  views_[1]->setLandmarkDragEnabled(true);
   auto* playAction = new QAction(tr("Play/Pause"), this);
   playAction->setShortcut(QKeySequence(Qt::Key_Space));
   connect(playAction, &QAction::triggered, this, [this] { setPlaying(!isPlaying()); });
@@ -752,12 +769,55 @@ void MainWindow::onTargetChanged() {
 
 void MainWindow::onSetupChanged() {
   heatmapScale_ = -1;
+  // The old match (or none) must not stay on screen.
+  onTargetHovered(views_[1]->hoveredVertex());
   refreshRegions();
   updatePreview();
 }
 
 void MainWindow::refreshGlyphs(Model m) {
   views_[int(m)]->setPoints(project_.points(m), landmarks_ && landmarks_->model() == m ? landmarks_->current() : -1);
+}
+
+int MainWindow::matchedBaseVertex(int targetVertex) const {
+  const ft::TransferSetup* s = project_.setup();
+  if (!s || targetVertex < 0 || size_t(targetVertex) >= s->correspondence().size()) return -1;
+  // METHOD.md §4.2: a target vertex matches a point on a base triangle.
+  const auto& tri = s->correspondence().vertex[size_t(targetVertex)];
+  const auto& w = s->correspondence().weight[size_t(targetVertex)];
+  const int k = int(std::max_element(w.begin(), w.end()) - w.begin());
+  return tri[size_t(k)];
+}
+
+void MainWindow::onTargetHovered(int v) {
+  hoverTarget_ = v;
+  const int b = matchedBaseVertex(v);
+  const bool baseChanged = views_[0]->highlight() != b, targetChanged = views_[1]->highlight() != v;
+  views_[0]->setHighlight(b);
+  views_[1]->setHighlight(v);
+  const ft::TransferSetup* s = project_.setup();
+  if (v < 0) {
+    hoverStatus_->clear();
+  } else if (!s) {
+    hoverStatus_->setText(tr("Target vertex %1 (Apply the setup to see its base match)").arg(v));
+  } else if (b < 0) {
+    hoverStatus_->setText(tr("Target vertex %1 (the cluster method matches no vertices)").arg(v));
+  } else {
+    const auto& w = s->correspondence().weight[size_t(v)];
+    const int label = size_t(v) < s->targetRegions().label.size() ? s->targetRegions().label[size_t(v)] : -1;
+    const QString region = label >= 0 && label < ft::kLandmarkCount
+                               ? tr(", region %1").arg(QString::fromLatin1(ft::kLandmarkNames[label]))
+                               : QString();
+    const QString text = tr("Target vertex %1 → base vertex %2 (weight %3%4)")
+                             .arg(v)
+                             .arg(b)
+                             .arg(*std::max_element(w.begin(), w.end()), 0, 'f', 2)
+                             .arg(region);
+    hoverStatus_->setText(hoverStatus_->fontMetrics().elidedText(text, Qt::ElideRight, hoverStatus_->maximumWidth()));
+  }
+  // Only the views whose marker moved are drawn again.
+  if (baseChanged) views_[0]->render();
+  if (targetChanged) views_[1]->render();
 }
 
 void MainWindow::refreshRegions() {

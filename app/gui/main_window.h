@@ -102,6 +102,15 @@ public:
   /// lower weight looks cooler. 0 when there is nothing to score.
   double errorHeatmapScale();
   void setCamerasLinked(bool on);
+  /// The base vertex a target vertex is matched to: of the base triangle
+  /// the setup's correspondence gives it, the corner with the largest
+  /// barycentric weight. -1 without a setup, for the cluster method (no
+  /// correspondence) or an index out of range.
+  int matchedBaseVertex(int targetVertex) const;
+  /// What the hover highlight shows: the target vertex under the cursor in
+  /// the right view and its matched base vertex in the left (-1: none).
+  int hoveredTargetVertex() const { return hoverTarget_; }
+  int highlightedBaseVertex() const { return views_[0]->highlight(); }
   /// Both views side by side as one image (vtkWindowToImageFilter).
   QImage renderViews();
 
@@ -140,6 +149,7 @@ private:
   void onSetupChanged();
   void onSetupFinished();
   void refreshGlyphs(Model m);
+  void onTargetHovered(int vertex);
   void refreshRegions();
   void updatePreview();
   void refreshHeatmap();
@@ -180,6 +190,8 @@ private:
   QAction* regionsAction_ = nullptr;
   QAction* heatmapAction_ = nullptr;
   QLabel* heatmapStatus_ = nullptr;
+  QLabel* hoverStatus_ = nullptr;
+  int hoverTarget_ = -1;
   double heatmapScale_ = -1;  // < 0: to be computed
   QAction* pickAction_ = nullptr;
   QMenu* recentMenu_ = nullptr;

@@ -2,6 +2,7 @@
 
 #include "heatmap.h"
 
+#include <QLineF>
 #include <QMouseEvent>
 #include <vtkActor.h>
 #include <vtkBillboardTextActor3D.h>
@@ -23,6 +24,7 @@
 #include <vtkScalarBarActor.h>
 #include <vtkLookupTable.h>
 #include <vtkSphereSource.h>
+#include <vtkStaticCellLocator.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 #include <vtkUnsignedCharArray.h>
@@ -43,6 +45,7 @@ QColor regionColor(int label) {
 
 MeshView::MeshView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
   points_.fill(-1);
+  setMouseTracking(true);  // moves without a button held, for the hover highlight
   auto window = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
   setRenderWindow(window);
   renderer_ = vtkSmartPointer<vtkRenderer>::New();
@@ -81,6 +84,27 @@ MeshView::MeshView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
   picker_->SetTolerance(0.0005);
   picker_->PickFromListOn();
   picker_->AddPickList(surface_);
+  // Hovering picks on every mouse move: a cell locator makes that a tree
+  // walk instead of a test of every triangle.
+  locator_ = vtkSmartPointer<vtkStaticCellLocator>::New();
+  locator_->SetDataSet(poly_);
+  picker_->AddLocator(locator_);
+
+  highlightSphere_ = vtkSmartPointer<vtkSphereSource>::New();
+  highlightSphere_->SetThetaResolution(16);
+  highlightSphere_->SetPhiResolution(12);
+  auto hm = vtkSmartPointer<vtkPolyDataMapper>::New();
+  hm->SetInputConnection(highlightSphere_->GetOutputPort());
+  highlightActor_ = vtkSmartPointer<vtkActor>::New();
+  highlightActor_->SetMapper(hm);
+  highlightActor_->GetProperty()->SetColor(0.1, 0.95, 0.95);
+  highlightActor_->GetProperty()->SetAmbient(0.4);
+  highlightActor_->PickableOff();
+  highlightActor_->VisibilityOff();
+  renderer_->AddActor(highlightActor_);
+  hoverTimer_.setSingleShot(true);
+  hoverTimer_.setInterval(kHoverIntervalMs);
+  connect(&hoverTimer_, &QTimer::timeout, this, &MeshView::hoverNow);
 
   title_ = vtkSmartPointer<vtkTextActor>::New();
   title_->GetTextProperty()->SetFontSize(16);
@@ -126,6 +150,9 @@ void MeshView::setMesh(const ft::Mesh* mesh) {
   regionLabels_.clear();
   heatErrors_.clear();
   heatMask_.clear();
+  highlight_ = -1;
+  hovered_ = -1;
+  dragPoint_ = -1;
   if (scalarBar_) scalarBar_->VisibilityOff();
   if (!mesh) {
     poly_->Initialize();
@@ -156,6 +183,8 @@ void MeshView::setMesh(const ft::Mesh* mesh) {
   center_ = 0.5 * (lo + hi);
   size_ = std::max((hi - lo).norm(), 1e-9);
   for (auto& s : spheres_) s->SetRadius(size_ * 0.006);
+  highlightSphere_->SetRadius(size_ * 0.008);
+  updateHighlight();
   surface_->VisibilityOn();
   setPreset(Preset::Front);
 }
@@ -170,16 +199,17 @@ void MeshView::setPositions(const ft::Points& positions) {
     pts->SetPoint(vtkIdType(i), positions[i].data());
   poly_->SetPoints(pts);
   updateNormals();
-  poly_->Modified();
+  poly_->Modified();  // also tells the cell locator to rebuild before the next pick
   updateGlyphs();
+  updateHighlight();
 }
 
 void MeshView::updateNormals() {
-  const ft::Points n = ft::vertexNormals(positions_, tris_.tris);
+  normals_ = ft::vertexNormals(positions_, tris_.tris);
   auto arr = vtkSmartPointer<vtkDoubleArray>::New();
   arr->SetNumberOfComponents(3);
-  arr->SetNumberOfTuples(vtkIdType(n.size()));
-  for (size_t i = 0; i < n.size(); ++i) arr->SetTuple(vtkIdType(i), n[i].data());
+  arr->SetNumberOfTuples(vtkIdType(normals_.size()));
+  for (size_t i = 0; i < normals_.size(); ++i) arr->SetTuple(vtkIdType(i), normals_[i].data());
   poly_->GetPointData()->SetNormals(arr);
 }
 
@@ -190,7 +220,7 @@ void MeshView::setPoints(const PointArray& points, int current) {
 }
 
 void MeshView::updateGlyphs() {
-  const ft::Points normals = positions_.empty() ? ft::Points{} : ft::vertexNormals(positions_, tris_.tris);
+  const ft::Points& normals = normals_;
   for (int p = 0; p < kPointCount; ++p) {
     const int v = points_[p];
     const bool on = mesh_ && v >= 0 && size_t(v) < positions_.size();
@@ -214,6 +244,18 @@ void MeshView::updateGlyphs() {
     const bool lowerLid = p == 2 + ft::lm::LowerRightEyelid || p == 2 + ft::lm::LowerLeftEyelid;
     labels_[p]->SetDisplayOffset(p < 2 ? -22 : 7, upperLid ? 12 : lowerLid ? -22 : 5);
   }
+}
+
+void MeshView::setHighlight(int vertex) {
+  if (vertex == highlight_) return;
+  highlight_ = vertex;
+  updateHighlight();
+}
+
+void MeshView::updateHighlight() {
+  const bool on = mesh_ && highlight_ >= 0 && size_t(highlight_) < positions_.size();
+  highlightActor_->SetVisibility(on);
+  if (on) highlightSphere_->SetCenter(positions_[size_t(highlight_)].data());
 }
 
 void MeshView::setRegions(const std::vector<int>& labels) {
@@ -338,6 +380,8 @@ int MeshView::pickVertex(const QPoint& pos) {
   if (!mesh_) return -1;
   const double dpr = devicePixelRatioF();
   const double x = pos.x() * dpr, y = (height() - 1 - pos.y()) * dpr;
+  // A no-op unless the positions changed since the last build.
+  locator_->BuildLocator();
   if (!picker_->Pick(x, y, 0, renderer_)) return -1;
   const vtkIdType cell = picker_->GetCellId();
   if (cell < 0 || size_t(cell) >= cellPolygon_.size()) return -1;
@@ -375,12 +419,138 @@ QImage MeshView::renderImage() {
   return out;
 }
 
+QPointF MeshView::projectToWidget(const ft::Vec3& x) const {
+  renderer_->SetWorldPoint(x.x(), x.y(), x.z(), 1.0);
+  renderer_->WorldToDisplay();
+  double d[3];
+  renderer_->GetDisplayPoint(d);
+  const double dpr = devicePixelRatioF();
+  return {d[0] / dpr, height() - 1 - d[1] / dpr};
+}
+
+int MeshView::glyphAt(const QPoint& pos) {
+  if (!mesh_) return -1;
+  vtkCamera* cam = renderer_->GetActiveCamera();
+  ft::Vec3 eye;
+  cam->GetPosition(eye.data());
+  // Within a few pixels of the glyph's centre (or its drawn radius, when
+  // zoomed in), nearest first.
+  int best = -1;
+  double bestD = 0;
+  for (int p = 0; p < kPointCount; ++p) {
+    const int v = points_[p];
+    if (v < 0 || size_t(v) >= positions_.size()) continue;
+    const ft::Vec3& x = positions_[size_t(v)];
+    const QPointF c = projectToWidget(x);
+    const ft::Vec3 side = x + ft::Vec3(cam->GetViewUp()).normalized() * spheres_[p]->GetRadius();
+    const double r = std::max(8.0, QLineF(c, projectToWidget(side)).length() + 2);
+    const double d = QLineF(c, QPointF(pos)).length();
+    if (d > r || (best >= 0 && d >= bestD)) continue;
+    best = p;
+    bestD = d;
+  }
+  if (best < 0) return -1;
+  // A glyph behind the face (seen through it) is not grabbed: the surface
+  // under the cursor must not be clearly nearer than the glyph.
+  const double dpr = devicePixelRatioF();
+  locator_->BuildLocator();
+  if (picker_->Pick(pos.x() * dpr, (height() - 1 - pos.y()) * dpr, 0, renderer_)) {
+    ft::Vec3 hit;
+    picker_->GetPickPosition(hit.data());
+    const ft::Vec3& x = positions_[size_t(points_[best])];
+    if ((hit - eye).norm() < (x - eye).norm() - 3 * spheres_[best]->GetRadius()) return -1;
+  }
+  return best;
+}
+
+void MeshView::setHoverEnabled(bool on) {
+  hoverEnabled_ = on;
+  if (!on) {
+    hoverTimer_.stop();
+    hovered_ = -1;
+  }
+}
+
+void MeshView::hoverNow() {
+  if (!hoverEnabled_) return;
+  const int v = pickVertex(hoverPos_);
+  if (v == hovered_) return;
+  hovered_ = v;
+  emit vertexHovered(v);
+}
+
+bool MeshView::event(QEvent* e) {
+  // QVTKOpenGLNativeWidget::event hands every mouse event to VTK's
+  // interactor before Qt's handlers run: a glyph drag must stop here, or
+  // the camera would turn under it.
+  if (e->type() == QEvent::MouseButtonPress) {
+    auto* me = static_cast<QMouseEvent*>(e);
+    const int p = me->button() == Qt::LeftButton && dragEnabled_ ? glyphAt(me->pos()) : -1;
+    if (p >= 0) {
+      hoverTimer_.stop();
+      pressPos_ = me->pos();
+      dragPoint_ = p;
+      dragFrom_ = points_[p];
+      dragMoved_ = false;
+      me->accept();
+      return true;
+    }
+  } else if (dragPoint_ >= 0 && (e->type() == QEvent::MouseMove || e->type() == QEvent::MouseButtonRelease ||
+                                 e->type() == QEvent::MouseButtonDblClick)) {
+    auto* me = static_cast<QMouseEvent*>(e);
+    if (e->type() == QEvent::MouseMove) dragMove(me->pos());
+    else if (e->type() == QEvent::MouseButtonRelease && me->button() == Qt::LeftButton) dragRelease(me->pos());
+    me->accept();
+    return true;
+  }
+  return QVTKOpenGLNativeWidget::event(e);
+}
+
+void MeshView::dragMove(const QPoint& pos) {
+  if (!dragMoved_ && (pos - pressPos_).manhattanLength() <= 3) return;
+  dragMoved_ = true;
+  // METHOD.md §1: a landmark is a vertex, so the glyph snaps to the vertex
+  // under the cursor, and off the surface it stays where it was.
+  const int v = pickVertex(pos);
+  if (v >= 0 && v != points_[dragPoint_]) {
+    points_[dragPoint_] = v;
+    updateGlyphs();
+    render();
+  }
+}
+
+void MeshView::dragRelease(const QPoint& pos) {
+  const int p = dragPoint_, to = points_[p];
+  const bool moved = dragMoved_;
+  dragPoint_ = -1;
+  // The document decides: the glyph goes back until the edit comes in
+  // through the project, as one undoable command.
+  points_[p] = dragFrom_;
+  updateGlyphs();
+  if (moved && to != dragFrom_) {
+    emit landmarkDragged(p, to);
+  } else if (!moved) {
+    const int v = pickVertex(pos);  // a click on a glyph is still a click
+    if (v >= 0) emit vertexPicked(v);
+  }
+  render();
+}
+
 void MeshView::mousePressEvent(QMouseEvent* e) {
   if (e->button() == Qt::LeftButton) {
     pressPos_ = e->pos();
     pressed_ = true;
+    hoverTimer_.stop();
   }
   QVTKOpenGLNativeWidget::mousePressEvent(e);
+}
+
+void MeshView::mouseMoveEvent(QMouseEvent* e) {
+  if (hoverEnabled_ && e->buttons() == Qt::NoButton) {
+    hoverPos_ = e->pos();
+    if (!hoverTimer_.isActive()) hoverTimer_.start();
+  }
+  QVTKOpenGLNativeWidget::mouseMoveEvent(e);
 }
 
 void MeshView::mouseReleaseEvent(QMouseEvent* e) {
@@ -390,6 +560,15 @@ void MeshView::mouseReleaseEvent(QMouseEvent* e) {
   if ((e->pos() - pressPos_).manhattanLength() > 3) return;  // a drag turned the camera
   const int v = pickVertex(e->pos());
   if (v >= 0) emit vertexPicked(v);
+}
+
+void MeshView::leaveEvent(QEvent* e) {
+  hoverTimer_.stop();
+  if (hoverEnabled_ && hovered_ != -1) {
+    hovered_ = -1;
+    emit vertexHovered(-1);
+  }
+  QVTKOpenGLNativeWidget::leaveEvent(e);
 }
 
 }  // namespace ftgui

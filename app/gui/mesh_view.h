@@ -1,11 +1,13 @@
 // One model in a VTK view: the surface (shaded, wireframe or with edges),
 // optional per-vertex region colours, the 16 landmark glyphs with their
-// labels, camera presets, and picking of the vertex under a click.
+// labels, camera presets, picking of the vertex under a click or under the
+// hovering cursor, a highlight marker, and dragging of landmark glyphs.
 #pragma once
 #include "facetransfer/mesh.h"
 #include "project.h"
 
 #include <QImage>
+#include <QTimer>
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkSmartPointer.h>
 #include <vector>
@@ -14,6 +16,7 @@ class vtkActor;
 class vtkBillboardTextActor3D;
 class vtkScalarBarActor;
 class vtkCellPicker;
+class vtkStaticCellLocator;
 class vtkPolyData;
 class vtkRenderer;
 class vtkSphereSource;
@@ -59,6 +62,30 @@ public:
 
   /// The vertex nearest to the surface point under widget pixel `pos`, -1 if none.
   int pickVertex(const QPoint& pos);
+  /// Where world point `x` appears, in widget pixels.
+  QPointF projectToWidget(const ft::Vec3& x) const;
+
+  // === Hover and highlight
+  /// A marker on `vertex` that follows the shown positions (-1 hides it).
+  /// Call render() afterwards; nothing is drawn here.
+  void setHighlight(int vertex);
+  int highlight() const { return highlight_; }
+  /// When on, moving the mouse with no button held emits vertexHovered for
+  /// the vertex under the cursor: one pick per kHoverIntervalMs at most,
+  /// and only when the vertex changes.
+  void setHoverEnabled(bool on);
+  int hoveredVertex() const { return hovered_; }
+  static constexpr int kHoverIntervalMs = 15;
+
+  // === Dragging landmarks
+  /// When on, a press on a visible landmark glyph grabs it instead of
+  /// turning the camera; it follows the surface (snapping to vertices) and
+  /// the release emits landmarkDragged once.
+  void setLandmarkDragEnabled(bool on) { dragEnabled_ = on; }
+  /// The placed point whose glyph is visible under widget pixel `pos`, -1 if none.
+  int glyphAt(const QPoint& pos);
+  /// The point being dragged, -1 when no drag is under way.
+  int draggedPoint() const { return dragPoint_; }
   /// Takes over `other`'s camera relative to each model's centre and size,
   /// so the two faces stay framed alike although their units differ.
   void followCamera(const MeshView& other);
@@ -72,20 +99,32 @@ signals:
   void vertexPicked(int vertex);
   /// The user moved the camera (or a preset / frame-all was applied).
   void cameraMoved();
+  /// The vertex under the hovering cursor changed (-1: off the surface).
+  void vertexHovered(int vertex);
+  /// A landmark glyph was dragged from its vertex to `vertex` and released.
+  void landmarkDragged(int point, int vertex);
 
 protected:
+  bool event(QEvent* e) override;
   void mousePressEvent(QMouseEvent* e) override;
+  void mouseMoveEvent(QMouseEvent* e) override;
   void mouseReleaseEvent(QMouseEvent* e) override;
+  void leaveEvent(QEvent* e) override;
 
 private:
   void updateGlyphs();
+  void updateHighlight();
   void updateNormals();
   void updateColors();
+  void hoverNow();
+  void dragMove(const QPoint& pos);
+  void dragRelease(const QPoint& pos);
 
   const ft::Mesh* mesh_ = nullptr;
   ft::Triangulation tris_;
   std::vector<int> cellPolygon_;  // VTK cell -> mesh polygon
   ft::Points positions_;
+  ft::Points normals_;  // of positions_
   PointArray points_;
   int current_ = -1;
   ft::Vec3 center_ = ft::Vec3::Zero();
@@ -97,11 +136,23 @@ private:
   QString heatTitle_;
   QPoint pressPos_;
   bool pressed_ = false;
+  int highlight_ = -1;
+  bool hoverEnabled_ = false;
+  int hovered_ = -1;
+  QPoint hoverPos_;
+  QTimer hoverTimer_;
+  bool dragEnabled_ = false;
+  int dragPoint_ = -1;      // the grabbed point
+  int dragFrom_ = -1;       // its vertex when grabbed
+  bool dragMoved_ = false;  // past the click tolerance
 
   vtkSmartPointer<vtkRenderer> renderer_;
   vtkSmartPointer<vtkPolyData> poly_;
   vtkSmartPointer<vtkActor> surface_;
   vtkSmartPointer<vtkCellPicker> picker_;
+  vtkSmartPointer<vtkStaticCellLocator> locator_;  // rebuilt lazily after the positions change
+  vtkSmartPointer<vtkSphereSource> highlightSphere_;
+  vtkSmartPointer<vtkActor> highlightActor_;
   vtkSmartPointer<vtkTextActor> title_;
   vtkSmartPointer<vtkScalarBarActor> scalarBar_;
   std::vector<vtkSmartPointer<vtkSphereSource>> spheres_;

@@ -27,7 +27,10 @@
 #include <QAction>
 #include <QLabel>
 #include <QStatusBar>
+#include <QSignalSpy>
 #include <vtkActor2DCollection.h>
+#include <vtkCallbackCommand.h>
+#include <vtkRenderWindow.h>
 #include <vtkCamera.h>
 #include <vtkDataArray.h>
 #include <vtkPointData.h>
@@ -52,6 +55,10 @@ private slots:
   void undoRedoLandmark();
   void landmarkWarningsCatchSwaps();
   void computeSetup();
+  void hoverHighlightsMatchedBaseVertex();
+  void hoverIsThrottled();
+  void dragLandmarkIsOneUndoableStep();
+  void hiddenGlyphIsNotGrabbed();
   void overlappingClipsAdd();
   void timelineDragIsUndoable();
   void exportGlbAndObjSequence();
@@ -187,6 +194,175 @@ void GuiTest::computeSetup() {
   const auto& now = w_->view(Model::Target)->positions();
   for (size_t i = 0; i < now.size(); ++i) moved = std::max(moved, (now[i] - pr->target()->positions[i]).norm());
   QVERIFY(moved > 0);
+}
+
+namespace {
+
+QPoint widgetPos(MeshView* v, const ft::Vec3& x) { return v->projectToWidget(x).toPoint(); }
+
+// The app's answer, recomputed from the setup: the corner of the matched
+// base triangle with the largest barycentric weight.
+int expectedBaseVertex(const ft::TransferSetup& s, int targetVertex) {
+  const auto& w = s.correspondence().weight[size_t(targetVertex)];
+  int best = 0;
+  for (int k = 1; k < 3; ++k)
+    if (w[size_t(k)] > w[size_t(best)]) best = k;
+  return s.correspondence().vertex[size_t(targetVertex)][size_t(best)];
+}
+
+QString statusText(MainWindow& m, const char* name) {
+  auto* label = m.statusBar()->findChild<QLabel*>(QString::fromLatin1(name));
+  return label ? label->text() : QStringLiteral("<no %1 label>").arg(name);
+}
+
+}  // namespace
+
+void GuiTest::hoverHighlightsMatchedBaseVertex() {
+  // Real pointer moves (QTest::mouseMove warps the X pointer) over the
+  // target view; the base view must mark the matched base vertex.
+  const Project& pr = *w_->project();
+  QVERIFY(pr.setup() && pr.setup()->correspondence().size() == pr.target()->vertexCount());
+  w_->selectPose(-1);
+  w_->setTime(0);
+  MeshView* tv = w_->view(Model::Target);
+  MeshView* bv = w_->view(Model::Base);
+  bv->setPreset(MeshView::Preset::Front);
+  w_->setCamerasLinked(true);
+  tv->render();
+  const ft::Points& tpos = pr.target()->positions;
+  const ft::Points& bpos = pr.base()->neutral.positions;
+  const double tdiag = ft::boundingDiagonal(tpos), bdiag = ft::boundingDiagonal(bpos);
+  for (const int point : {2 + ft::lm::NoseTip, 2 /* outer_right_eyebrow */, 2 + ft::lm::LowerLip}) {
+    const ft::Vec3 x = tpos[size_t(targetPts_[point])];
+    QTest::mouseMove(tv, widgetPos(tv, x));
+    QTRY_VERIFY_WITH_TIMEOUT(w_->hoveredTargetVertex() >= 0 &&
+                                 (tpos[size_t(w_->hoveredTargetVertex())] - x).norm() < 0.02 * tdiag, 5000);
+    const int t = w_->hoveredTargetVertex();
+    QCOMPARE(tv->highlight(), t);
+    const int b = expectedBaseVertex(*pr.setup(), t);
+    QCOMPARE(w_->highlightedBaseVertex(), b);
+    QCOMPARE(bv->highlight(), b);
+    // Landmarks match landmarks: the base vertex is near the same landmark on the base.
+    const double d = (bpos[size_t(b)] - bpos[size_t(basePts_[point])]).norm();
+    QVERIFY2(d < 0.03 * bdiag, qPrintable(QString("%1: base vertex %2 is %3 from the landmark")
+                                              .arg(pointName(point)).arg(b).arg(d / bdiag)));
+    const QString status = statusText(*w_, "hoverStatus");
+    QVERIFY2(status.contains(QStringLiteral("vertex %1 ").arg(t)) &&
+                 status.contains(QStringLiteral("base vertex %1 ").arg(b)),
+             qPrintable(status));
+  }
+  // Off the model (a corner of the view): no highlight, no status.
+  QTest::mouseMove(tv, QPoint(3, 3));
+  QTRY_COMPARE_WITH_TIMEOUT(w_->hoveredTargetVertex(), -1, 5000);
+  QCOMPARE(bv->highlight(), -1);
+  QCOMPARE(tv->highlight(), -1);
+  QVERIFY(statusText(*w_, "hoverStatus").isEmpty());
+}
+
+void GuiTest::hoverIsThrottled() {
+  // A burst of moves before the event loop runs: at most one pick and one
+  // new highlight, and the base view is rendered at most once for it.
+  MeshView* tv = w_->view(Model::Target);
+  MeshView* bv = w_->view(Model::Base);
+  const ft::Points& tpos = w_->project()->target()->positions;
+  const QPoint a = widgetPos(tv, tpos[size_t(targetPts_[2 + ft::lm::LeftCheek])]);
+  const QPoint b = widgetPos(tv, tpos[size_t(targetPts_[2 + ft::lm::RightCheek])]);
+  QSignalSpy hovered(tv, &MeshView::vertexHovered);
+  int baseRenders = 0;
+  auto cb = vtkSmartPointer<vtkCallbackCommand>::New();
+  cb->SetClientData(&baseRenders);
+  cb->SetCallback([](vtkObject*, unsigned long, void* n, void*) { ++*static_cast<int*>(n); });
+  const unsigned long tag = bv->renderWindow()->AddObserver(vtkCommand::EndEvent, cb);
+  for (int k = 0; k <= 40; ++k) {
+    const QPoint p = a + (b - a) * k / 40;
+    QMouseEvent move(QEvent::MouseMove, p, tv->mapToGlobal(p), Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+    QApplication::sendEvent(tv, &move);
+  }
+  QCOMPARE(hovered.count(), 0);  // nothing picked while the moves pour in
+  QTRY_COMPARE_WITH_TIMEOUT(hovered.count(), 1, 2000);
+  QTest::qWait(3 * MeshView::kHoverIntervalMs);
+  QCOMPARE(hovered.count(), 1);
+  bv->renderWindow()->RemoveObserver(tag);
+  QVERIFY2(baseRenders <= 1, qPrintable(QString("%1 base renders for one hover").arg(baseRenders)));
+  // The pick was at the last position of the burst.
+  QCOMPARE(hovered.first().first().toInt(), tv->pickVertex(b));
+  QCOMPARE(w_->highlightedBaseVertex(), expectedBaseVertex(*w_->project()->setup(), tv->pickVertex(b)));
+  const QPoint off(3, 3);
+  QMouseEvent leave(QEvent::MouseMove, off, tv->mapToGlobal(off), Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(tv, &leave);
+  QTRY_COMPARE_WITH_TIMEOUT(w_->hoveredTargetVertex(), -1, 5000);
+}
+
+void GuiTest::dragLandmarkIsOneUndoableStep() {
+  Project* pr = w_->project();
+  MeshView* tv = w_->view(Model::Target);
+  tv->setPreset(MeshView::Preset::Front);
+  tv->render();
+  const ft::Points& tpos = pr->target()->positions;
+  const int point = 2 + ft::lm::NoseTip;
+  const int from = pr->points(Model::Target)[point];
+  const ft::Vec3 nose = tpos[size_t(from)], cheek = tpos[size_t(targetPts_[2 + ft::lm::RightCheek])];
+  const QPoint start = widgetPos(tv, nose), end = widgetPos(tv, 0.5 * (nose + cheek));
+  QCOMPARE(tv->glyphAt(start), point);
+  const int expected = tv->pickVertex(end);
+  QVERIFY(expected >= 0 && expected != from);
+  vtkCamera* cam = tv->renderer()->GetActiveCamera();
+  ft::Vec3 eyeBefore, eyeAfter;
+  cam->GetPosition(eyeBefore.data());
+  const int steps = pr->undoStack()->index();
+  QTest::mousePress(tv, Qt::LeftButton, Qt::NoModifier, start);
+  QCOMPARE(tv->draggedPoint(), point);
+  for (int k = 1; k <= 10; ++k) {
+    const QPoint p = start + (end - start) * k / 10;
+    QMouseEvent move(QEvent::MouseMove, p, tv->mapToGlobal(p), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(tv, &move);
+  }
+  // While dragging the document is untouched; only the release edits it.
+  QCOMPARE(pr->points(Model::Target)[point], from);
+  QTest::mouseRelease(tv, Qt::LeftButton, Qt::NoModifier, end);
+  QCOMPARE(tv->draggedPoint(), -1);
+  QCOMPARE(pr->points(Model::Target)[point], expected);
+  QCOMPARE(pr->undoStack()->index(), steps + 1);
+  QCOMPARE(pr->undoStack()->undoText(), QStringLiteral("Move %1").arg(pointName(point)));
+  // The press went to the glyph, not to the camera.
+  cam->GetPosition(eyeAfter.data());
+  QCOMPARE((eyeAfter - eyeBefore).norm(), 0.0);
+  pr->undoStack()->undo();
+  QCOMPARE(pr->points(Model::Target)[point], from);
+  pr->undoStack()->redo();
+  QCOMPARE(pr->points(Model::Target)[point], expected);
+  pr->undoStack()->undo();
+  QCOMPARE(pr->points(Model::Target), targetPts_);
+  // Off the surface the glyph stays on the last vertex it snapped to.
+  const QPoint outside(3, 3);
+  QTest::mousePress(tv, Qt::LeftButton, Qt::NoModifier, start);
+  QMouseEvent move(QEvent::MouseMove, outside, tv->mapToGlobal(outside), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(tv, &move);
+  QTest::mouseRelease(tv, Qt::LeftButton, Qt::NoModifier, outside);
+  QCOMPARE(pr->points(Model::Target)[point], from);
+  QCOMPARE(pr->undoStack()->index(), steps);
+}
+
+void GuiTest::hiddenGlyphIsNotGrabbed() {
+  // From the subject's right (the base is modelled in the canonical frame),
+  // the left cheek's glyph projects onto the right side of the face, which
+  // is in front of it: a press there turns the camera instead of grabbing
+  // the hidden glyph.
+  MeshView* bv = w_->view(Model::Base);
+  bv->setPreset(MeshView::Preset::Side);
+  bv->render();
+  const ft::Points& bpos = w_->project()->base()->neutral.positions;
+  const int point = 2 + ft::lm::LeftCheek;
+  const ft::Vec3 cheek = bpos[size_t(basePts_[point])];
+  const QPoint at = widgetPos(bv, cheek);
+  const int front = bv->pickVertex(at);
+  QVERIFY(front >= 0);
+  const double gap = (bpos[size_t(front)] - cheek).norm() / ft::boundingDiagonal(bpos);
+  QVERIFY2(gap > 0.1, qPrintable(QString("the surface under the cheek is only %1 diagonals from it").arg(gap)));
+  QVERIFY(bv->glyphAt(at) != point);
+  bv->setPreset(MeshView::Preset::Front);
+  bv->render();
+  QCOMPARE(bv->glyphAt(widgetPos(bv, cheek)), point);
 }
 
 void GuiTest::overlappingClipsAdd() {

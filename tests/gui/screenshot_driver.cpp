@@ -8,6 +8,7 @@
 #include "timeline_widget.h"
 
 #include <QApplication>
+#include <QMouseEvent>
 #include <QProcess>
 #include <QStandardPaths>
 #include <QSurfaceFormat>
@@ -53,6 +54,24 @@ int main(int argc, char** argv) {
     const int p = opt("--pick-target").toInt();
     w.project()->setPoint(ftgui::Model::Target, p, -1);
     w.landmarkPanel()->setCurrent(p);
+  }
+  if (!opt("--preset").isEmpty()) {
+    const QString p = opt("--preset");
+    w.view(ftgui::Model::Base)->setPreset(p == "side"  ? ftgui::MeshView::Preset::Side
+                                          : p == "top" ? ftgui::MeshView::Preset::Top
+                                                       : ftgui::MeshView::Preset::Front);
+    w.setCamerasLinked(true);
+  }
+  if (!opt("--hover-target").isEmpty()) {
+    // A mouse move over the target vertex of point P, as the pointer would
+    // make it: the app picks, highlights and fills the status bar itself.
+    QTimer::singleShot(800, &app, [&] {
+      const int v = w.project()->points(ftgui::Model::Target)[size_t(opt("--hover-target").toInt())];
+      ftgui::MeshView* tv = w.view(ftgui::Model::Target);
+      const QPoint at = tv->projectToWidget(w.project()->target()->positions[size_t(v)]).toPoint();
+      QMouseEvent move(QEvent::MouseMove, at, tv->mapToGlobal(at), Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+      QApplication::sendEvent(tv, &move);
+    });
   }
   QTimer::singleShot(2500, &app, [&] {
     const int rc = QProcess::execute(QStringLiteral("import"), {QStringLiteral("-window"), QStringLiteral("root"), a[2]});
