@@ -96,7 +96,9 @@ size_t exportPoseObjs(const Project& project, const QString& dir, const ft::Prog
   requireSetup(project);
   QDir().mkpath(dir);
   const ft::Mesh& target = *project.target();
-  const auto names = project.poseNames();
+  auto names = project.poseNames();
+  // The frames of an imported OBJ sequence are an animation's keys, not poses.
+  names.resize(size_t(project.keyPoseStart()));
   const auto& poses = project.transferredPoses();
   ft::Points p(target.vertexCount());
   for (size_t i = 0; i < names.size(); ++i) {

@@ -27,7 +27,8 @@ enum class PointCacheFormat { Pc2, Mdd };
 /// (the target is its rest mesh). \return the number of frames.
 size_t exportPointCache(const Project& project, const QString& path, PointCacheFormat format, int firstFrame,
                         int lastFrame, double fps, const ft::ProgressFn& progress = {});
-/// <dir>/<pose>.obj for every pose. \return the number of files.
+/// <dir>/<pose>.obj for every pose of the base (not the frames of an
+/// imported OBJ sequence). \return the number of files.
 size_t exportPoseObjs(const Project& project, const QString& dir, const ft::ProgressFn& progress = {});
 
 class ExportDialog : public QDialog {

@@ -38,8 +38,11 @@
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSettings>
+#include <QSignalBlocker>
 #include <QSlider>
 #include <QSpinBox>
+#include <QTabWidget>
+#include <QToolButton>
 #include <QSplitter>
 #include <QStandardPaths>
 #include <QStatusBar>
@@ -94,6 +97,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     if (preview_ == Preview::Time) updatePreview();
   });
   connect(&project_, &Project::modifiedChanged, this, &MainWindow::updateTitle);
+  connect(&project_, &Project::posesChanged, this, [this] {
+    rebuildPoseList();
+    updatePreview();
+  });
+  connect(&project_, &Project::animationsChanged, this, &MainWindow::rebuildAnimationList);
+  rebuildAnimationList();
   connect(&project_, &Project::groundTruthChanged, this, [this] {
     heatmapScale_ = -1;
     updatePreview();
@@ -286,7 +295,9 @@ QWidget* MainWindow::buildTimelinePanel() {
   auto* lay = new QVBoxLayout(panel);
   lay->setContentsMargins(4, 2, 4, 2);
   auto* bar = new QHBoxLayout;
-  auto* add = new QPushButton(tr("Add pose at cursor"));
+  // Short labels: this row sets the window's minimum width.
+  auto* add = new QPushButton(tr("Add pose"));
+  add->setToolTip(tr("Put the pose selected in the pose list on the timeline at the cursor"));
   auto* del = new QPushButton(tr("Delete clip"));
   auto* reset = new QPushButton(tr("Reset"));
   play_ = new QPushButton(tr("Play"));
@@ -294,8 +305,19 @@ QWidget* MainWindow::buildTimelinePanel() {
   loop_->setChecked(true);
   fps_ = spin(1, 240, 1, 0, 30);
   timeLabel_ = new QLabel;
-  timeLabel_->setMinimumWidth(130);
+  timeLabel_->setMinimumWidth(110);
+  // One menu entry per animation of the base (its glTF's own, imported Live
+  // Link takes and OBJ sequences); the chosen one goes in at the cursor.
+  auto* addAnimation = new QToolButton;
+  addAnimation->setObjectName(QStringLiteral("addAnimation"));
+  addAnimation->setText(tr("Add animation"));
+  addAnimation->setToolTip(tr("Put a whole base animation on the timeline at the cursor, as one clip"));
+  addAnimation->setPopupMode(QToolButton::InstantPopup);
+  addAnimation->setToolButtonStyle(Qt::ToolButtonTextOnly);
+  animationMenu_ = new QMenu(addAnimation);
+  addAnimation->setMenu(animationMenu_);
   bar->addWidget(add);
+  bar->addWidget(addAnimation);
   bar->addWidget(del);
   bar->addWidget(reset);
   bar->addSpacing(16);
@@ -316,7 +338,10 @@ QWidget* MainWindow::buildTimelinePanel() {
   scroll->setMinimumHeight(130);
   body->addWidget(scroll, 1);
 
-  auto* insp = new QGroupBox(tr("Clip"));
+  // The selected clip, and on a second tab the keys of an animation clip.
+  inspector_ = new QTabWidget;
+  inspector_->setObjectName(QStringLiteral("clipInspector"));
+  auto* insp = new QWidget;
   auto* form = new QFormLayout(insp);
   clipPose_ = new QLabel(tr("(none)"));
   clipStart_ = spin(0, 10000, 0.1, 3, 0);
@@ -332,9 +357,45 @@ QWidget* MainWindow::buildTimelinePanel() {
   form->addRow(tr("Weight"), clipWeight_);
   form->addRow(tr("Ease in (s)"), clipEaseIn_);
   form->addRow(tr("Ease out (s)"), clipEaseOut_);
-  insp->setMaximumWidth(230);
-  body->addWidget(insp);
+  inspector_->addTab(insp, tr("Clip"));
+
+  // The keys of the selected animation clip, one pose column at a time.
+  keysBox_ = new QWidget;
+  auto* kf = new QFormLayout(keysBox_);
+  keyPose_ = new QComboBox;
+  keyPose_->setObjectName(QStringLiteral("keyPose"));
+  keyIndex_ = new QSpinBox;
+  keyIndex_->setObjectName(QStringLiteral("keyIndex"));
+  keyIndex_->setRange(1, 1);
+  keyIndex_->setKeyboardTracking(false);
+  keyTime_ = new QLabel;
+  keyWeight_ = spin(-ft::kMaxClipWeight, ft::kMaxClipWeight, 0.05, 3, 0);
+  keyWeight_->setObjectName(QStringLiteral("keyWeight"));
+  expand_ = new QPushButton(tr("Expand per pose"));
+  expand_->setObjectName(QStringLiteral("expandClip"));
+  expand_->setToolTip(tr("One clip per pose the animation drives, each with its own keys"));
+  kf->addRow(tr("Pose"), keyPose_);
+  auto* keyRow = new QHBoxLayout;
+  keyRow->addWidget(keyIndex_);
+  keyRow->addWidget(keyTime_, 1);
+  kf->addRow(tr("Key"), keyRow);
+  kf->addRow(tr("Weight"), keyWeight_);
+  kf->addRow(expand_);
+  inspector_->addTab(keysBox_, tr("Keys"));
+  inspector_->setMaximumWidth(250);
+  body->addWidget(inspector_);
   lay->addLayout(body, 1);
+
+  connect(keyPose_, QOverload<int>::of(&QComboBox::currentIndexChanged), this, [this](int column) {
+    if (!updatingInspector_ && column >= 0) selectClipKey(column, keyIndex_->value() - 1);
+  });
+  connect(keyIndex_, QOverload<int>::of(&QSpinBox::valueChanged), this, [this](int key) {
+    if (!updatingInspector_) selectClipKey(keyPose_->currentIndex(), key - 1);
+  });
+  connect(keyWeight_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this](double w) {
+    if (!updatingInspector_) setClipKey(timeline_->selected(), keyPose_->currentIndex(), keyIndex_->value() - 1, w);
+  });
+  connect(expand_, &QPushButton::clicked, this, [this] { expandAnimationClip(timeline_->selected()); });
 
   connect(add, &QPushButton::clicked, this, [this] {
     if (pose_ < 0 || !project_.base()) {
@@ -369,15 +430,33 @@ QWidget* MainWindow::buildTimelinePanel() {
     timeLabel_->setText(tr("t = %1 s  (frame %2)").arg(t, 0, 'f', 2).arg(int(std::lround(t * project_.timeline().fps))));
     updatePreview();
   });
-  connect(timeline_, &TimelineWidget::selectionChanged, this, &MainWindow::updateInspector);
+  connect(timeline_, &TimelineWidget::selectionChanged, this, [this](int clip) {
+    updateInspector();
+    // An animation clip's keys are what one edits on it; a pose clip has none.
+    const auto& clips = project_.timeline().clips;
+    const bool animation = clip >= 0 && clip < int(clips.size()) && clips[size_t(clip)].isAnimation();
+    inspector_->setCurrentIndex(animation ? 1 : 0);
+  });
 
   auto edit = [this](QDoubleSpinBox* s, std::function<void(ft::Clip&, double)> f, QString text) {
     connect(s, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this, f, text](double v) {
       if (!updatingInspector_) editSelectedClip([&](ft::Clip& c) { f(c, v); }, text);
     });
   };
-  edit(clipStart_, [](ft::Clip& c, double v) { c.start = std::min(v, c.end - 0.01); }, tr("Clip start"));
-  edit(clipEnd_, [](ft::Clip& c, double v) { c.end = std::max(v, c.start + 0.01); }, tr("Clip end"));
+  edit(clipStart_, [](ft::Clip& c, double v) {
+    if (!c.isAnimation()) {
+      c.start = std::min(v, c.end - 0.01);
+      return;
+    }
+    // As dragging the front edge: a trim, the keys stay where they are.
+    const double s = std::clamp(v, std::max(0.0, c.start - c.offset), c.end - 0.01);
+    c.offset += s - c.start;
+    c.start = s;
+  }, tr("Clip start"));
+  edit(clipEnd_, [](ft::Clip& c, double v) {
+    c.end = std::max(v, c.start + 0.01);
+    if (c.isAnimation()) c.end = std::min(c.end, std::max(c.start + 0.01, c.timeOfKey(c.keys.duration())));
+  }, tr("Clip end"));
   edit(clipWeight_, [](ft::Clip& c, double v) { c.weight = v; }, tr("Clip weight"));
   edit(clipEaseIn_, [](ft::Clip& c, double v) { c.easeIn = v; }, tr("Clip ease in"));
   edit(clipEaseOut_, [](ft::Clip& c, double v) { c.easeOut = v; }, tr("Clip ease out"));
@@ -431,6 +510,17 @@ void MainWindow::buildMenus() {
   file->addAction(tr("Import target landmarks…"), this, [this] {
     const QString f = QFileDialog::getOpenFileName(this, tr("Target landmarks"), QString(), tr("Landmarks (*.json)"));
     if (!f.isEmpty()) importLandmarks(Model::Target, f);
+  });
+  file->addAction(tr("Import &Live Link take…"), this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, tr("Live Link Face take"), QString(),
+                                                   tr("Live Link Face CSV (*.csv);;All files (*)"));
+    if (!f.isEmpty()) importLiveLink(f);
+  });
+  file->addAction(tr("Import base OBJ se&quence…"), this, [this] {
+    const QString d = QFileDialog::getExistingDirectory(this, tr("Folder of OBJ frames of the base (<name>_<frame>.obj)"),
+                                                        project_.basePath().isEmpty() ? QString()
+                                                                                      : QFileInfo(project_.basePath()).path());
+    if (!d.isEmpty()) importObjSequence(d);
   });
   file->addAction(tr("Load ground &truth…"), this, [this] {
     const QString d = QFileDialog::getExistingDirectory(
@@ -666,6 +756,33 @@ bool MainWindow::importLandmarks(Model m, const QString& file) {
   return true;
 }
 
+bool MainWindow::importLiveLink(const QString& csv) {
+  QStringList notes;
+  try {
+    notes = project_.importLiveLink(csv);
+  } catch (const std::exception& e) {
+    showError(tr("Cannot import the Live Link take"), QString::fromStdString(e.what()));
+    return false;
+  }
+  statusBar()->showMessage(tr("%1: %2").arg(QFileInfo(csv).fileName(), notes.join(QStringLiteral("; "))), 8000);
+  return true;
+}
+
+bool MainWindow::importObjSequence(const QString& dir) {
+  QApplication::setOverrideCursor(Qt::WaitCursor);
+  QStringList notes;
+  try {
+    notes = project_.importObjSequence(dir);
+  } catch (const std::exception& e) {
+    QApplication::restoreOverrideCursor();
+    showError(tr("Cannot import the OBJ sequence"), QString::fromStdString(e.what()));
+    return false;
+  }
+  QApplication::restoreOverrideCursor();
+  statusBar()->showMessage(tr("%1: %2").arg(QFileInfo(dir).fileName(), notes.join(QStringLiteral("; "))), 8000);
+  return true;
+}
+
 bool MainWindow::loadGroundTruth(const QString& dir) {
   QApplication::setOverrideCursor(Qt::WaitCursor);
   try {
@@ -732,18 +849,44 @@ bool MainWindow::saveProject(const QString& file) {
 
 // === Model changes
 
-void MainWindow::onBaseChanged() {
+void MainWindow::rebuildPoseList() {
   const ft::BaseModel* b = project_.base();
   baseDisplacements_.clear();
+  const QSignalBlocker block(poses_);
   poses_->clear();
-  pose_ = -1;
-  preview_ = Preview::Neutral;
   if (b) {
-    for (const auto& p : b->poses) {
-      baseDisplacements_.push_back(p.displacement);
-      poses_->addItem(QString::fromStdString(p.name));
+    for (size_t k = 0; k < b->poses.size(); ++k) {
+      baseDisplacements_.push_back(b->poses[k].displacement);
+      // Frames of imported OBJ sequences are an animation's keys, not poses to pick.
+      if (int(k) < project_.keyPoseStart()) poses_->addItem(QString::fromStdString(b->poses[k].name));
     }
   }
+  poses_->setCurrentRow(pose_ < poses_->count() ? pose_ : -1);
+}
+
+void MainWindow::rebuildAnimationList() {
+  animationMenu_->clear();
+  const auto& anims = project_.animations();
+  for (size_t i = 0; i < anims.size(); ++i) {
+    const auto& a = anims[i];
+    animationMenu_->addAction(tr("%1   (%2 keys of %3 poses, %4 s)")
+                                  .arg(a.name)
+                                  .arg(a.keys.times.size())
+                                  .arg(a.keys.poses.size())
+                                  .arg(a.keys.duration(), 0, 'f', 2),
+                              this, [this, i] { addAnimationClip(int(i), timeline_->time()); });
+  }
+  if (anims.empty()) {
+    QAction* none = animationMenu_->addAction(tr("(none: open a glTF base with an animation, or use File > Import)"));
+    none->setEnabled(false);
+  }
+}
+
+void MainWindow::onBaseChanged() {
+  const ft::BaseModel* b = project_.base();
+  pose_ = -1;
+  preview_ = Preview::Neutral;
+  rebuildPoseList();
   views_[0]->setMesh(b ? &b->neutral : nullptr);
   views_[0]->setTitle(b ? tr("Base: %1  (%2 vertices, %3 poses)")
                               .arg(QFileInfo(project_.basePath()).fileName())
@@ -1114,6 +1257,110 @@ void MainWindow::addClip(const QString& pose, double start, double end) {
   timeline_->setSelected(int(t.clips.size()) - 1);
 }
 
+void MainWindow::addAnimationClip(int animation, double start) {
+  const auto& anims = project_.animations();
+  if (animation < 0 || animation >= int(anims.size())) return;
+  const auto& a = anims[size_t(animation)];
+  ft::Timeline t = project_.timeline();
+  t.clips.push_back(ft::animationClip(a.name.toStdString(), a.keys, std::max(0.0, start)));
+  project_.undoStack()->push(new TimelineCommand(&project_, project_.timeline(), t, tr("Add animation %1").arg(a.name)));
+  timeline_->setSelected(int(t.clips.size()) - 1);
+}
+
+bool MainWindow::setClipKey(int clip, int column, int key, double weight) {
+  const auto& clips = project_.timeline().clips;
+  if (clip < 0 || clip >= int(clips.size()) || !clips[size_t(clip)].isAnimation()) return false;
+  const ft::ClipKeys& k = clips[size_t(clip)].keys;
+  if (column < 0 || column >= int(k.poses.size()) || key < 0 || key >= int(k.times.size())) return false;
+  if (!(std::abs(weight) <= ft::kMaxClipWeight)) return false;
+  if (k.weights[size_t(key)][size_t(column)] == weight) return true;
+  ft::Timeline t = project_.timeline();
+  t.clips[size_t(clip)].keys.weights[size_t(key)][size_t(column)] = weight;
+  project_.undoStack()->push(new TimelineCommand(
+      &project_, project_.timeline(), t,
+      tr("Key %1 of %2").arg(key + 1).arg(QString::fromStdString(k.poses[size_t(column)]))));
+  return true;
+}
+
+bool MainWindow::expandAnimationClip(int clip) {
+  const auto& clips = project_.timeline().clips;
+  if (clip < 0 || clip >= int(clips.size()) || !clips[size_t(clip)].isAnimation()) return false;
+  const ft::Clip& c = clips[size_t(clip)];
+  if (c.keys.poses.size() < 2) return false;
+  std::vector<ft::Clip> parts;
+  for (size_t col = 0; col < c.keys.poses.size(); ++col) {
+    ft::Clip part = c;
+    part.pose = c.pose + ": " + c.keys.poses[col];
+    part.keys.poses = {c.keys.poses[col]};
+    part.keys.weights.clear();
+    bool moves = false;
+    for (const auto& row : c.keys.weights) {
+      part.keys.weights.push_back({row[col]});
+      moves = moves || row[col] != 0;
+    }
+    // A pose the animation never moves would only be an empty lane.
+    if (moves) parts.push_back(std::move(part));
+  }
+  if (parts.empty()) return false;
+  ft::Timeline t = project_.timeline();
+  t.clips.erase(t.clips.begin() + clip);
+  t.clips.insert(t.clips.begin() + clip, parts.begin(), parts.end());
+  project_.undoStack()->push(new TimelineCommand(&project_, project_.timeline(), t,
+                                                 tr("Expand %1 per pose").arg(QString::fromStdString(c.pose))));
+  timeline_->setSelected(clip);
+  updateInspector();
+  return true;
+}
+
+void MainWindow::selectClipKey(int column, int key) {
+  const int s = timeline_->selected();
+  const auto& clips = project_.timeline().clips;
+  if (s < 0 || s >= int(clips.size()) || !clips[size_t(s)].isAnimation()) return;
+  const ft::Clip& c = clips[size_t(s)];
+  column = std::clamp(column, 0, int(c.keys.poses.size()) - 1);
+  key = std::clamp(key, 0, int(c.keys.times.size()) - 1);
+  timeline_->setSelectedKey(column, key);
+  updateKeyEditor();
+  // Show the key: the cursor goes to it when the clip plays it.
+  const double t = c.timeOfKey(c.keys.times[size_t(key)]);
+  if (t >= c.start - 1e-9 && t <= c.end + 1e-9) setTime(t);
+}
+
+void MainWindow::updateKeyEditor() {
+  const bool was = updatingInspector_;
+  updatingInspector_ = true;
+  const int s = timeline_->selected();
+  const auto& clips = project_.timeline().clips;
+  const bool on = s >= 0 && s < int(clips.size()) && clips[size_t(s)].isAnimation();
+  keysBox_->setEnabled(on);
+  inspector_->setTabEnabled(1, on);
+  if (on) {
+    const ft::Clip& c = clips[size_t(s)];
+    QStringList columns;
+    for (const auto& p : c.keys.poses) columns << QString::fromStdString(p);
+    QStringList shown;
+    for (int i = 0; i < keyPose_->count(); ++i) shown << keyPose_->itemText(i);
+    if (shown != columns) {
+      keyPose_->clear();
+      keyPose_->addItems(columns);
+    }
+    const int column = std::clamp(timeline_->selectedKeyColumn(), 0, int(columns.size()) - 1);
+    const int key = std::clamp(timeline_->selectedKey(), 0, int(c.keys.times.size()) - 1);
+    timeline_->setSelectedKey(column, key);
+    keyPose_->setCurrentIndex(column);
+    keyIndex_->setRange(1, int(c.keys.times.size()));
+    keyIndex_->setValue(key + 1);
+    keyTime_->setText(tr("of %1, at %2 s").arg(c.keys.times.size()).arg(c.timeOfKey(c.keys.times[size_t(key)]), 0, 'f', 3));
+    keyWeight_->setValue(c.keys.weights[size_t(key)][size_t(column)]);
+    expand_->setEnabled(c.keys.poses.size() > 1);
+  } else {
+    timeline_->setSelectedKey(-1, -1);
+    keyPose_->clear();
+    keyTime_->clear();
+  }
+  updatingInspector_ = was;
+}
+
 void MainWindow::editSelectedClip(const std::function<void(ft::Clip&)>& edit, const QString& text) {
   const int s = timeline_->selected();
   if (s < 0 || s >= int(project_.timeline().clips.size())) return;
@@ -1130,7 +1377,8 @@ void MainWindow::updateInspector() {
   for (QDoubleSpinBox* w : {clipStart_, clipEnd_, clipWeight_, clipEaseIn_, clipEaseOut_}) w->setEnabled(on);
   if (on) {
     const ft::Clip& c = clips[size_t(s)];
-    clipPose_->setText(QString::fromStdString(c.pose));
+    clipPose_->setText(c.isAnimation() ? tr("%1 (animation)").arg(QString::fromStdString(c.pose))
+                                       : QString::fromStdString(c.pose));
     clipStart_->setValue(c.start);
     clipEnd_->setValue(c.end);
     clipWeight_->setValue(c.weight);
@@ -1140,6 +1388,7 @@ void MainWindow::updateInspector() {
     clipPose_->setText(tr("(none)"));
   }
   if (fps_->value() != project_.timeline().fps) fps_->setValue(project_.timeline().fps);
+  updateKeyEditor();
   updatingInspector_ = false;
 }
 

@@ -15,6 +15,7 @@ class QAction;
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
+class QTabWidget;
 class QLabel;
 class QListWidget;
 class QMenu;
@@ -66,6 +67,10 @@ public:
   bool openProject(const QString& file);
   bool saveProject(const QString& file);
   bool importLandmarks(Model m, const QString& file);
+  /// Base animations (a Live Link Face CSV, a folder of OBJ frames of the
+  /// base); they then appear in the timeline's animation list.
+  bool importLiveLink(const QString& csv);
+  bool importObjSequence(const QString& dir);
   /// A folder with truth/<pose>.obj (and optionally face_mask.txt) for the target.
   bool loadGroundTruth(const QString& dir);
   /// Opens the demo project shipped in dataDir(); false when it is absent.
@@ -86,6 +91,18 @@ public:
   void selectPose(int index);
   void setPoseWeight(double w);
   void addClip(const QString& pose, double start, double end);
+  /// Puts project()->animations()[animation] on the timeline as one clip
+  /// starting at `start` (undoable) and selects it.
+  void addAnimationClip(int animation, double start);
+  /// Sets the weight of key `key` of pose column `column` of animation clip
+  /// `clip` (undoable). False when there is no such key.
+  bool setClipKey(int clip, int column, int key, double weight);
+  /// Replaces animation clip `clip` by one animation clip per pose it
+  /// drives, each with that pose's keys, the same times and trim (undoable),
+  /// so each pose can be moved, trimmed or weighted alone.
+  bool expandAnimationClip(int clip);
+  /// The key editor's choice (pose column, key) on the selected animation clip.
+  void selectClipKey(int column, int key);
   void setTime(double t);
   void setPlaying(bool on);
   bool isPlaying() const { return playTimer_.isActive(); }
@@ -158,6 +175,9 @@ private:
   void readSettingsWidgets();
   void writeSettingsWidgets();
   void updateInspector();
+  void updateKeyEditor();
+  void rebuildPoseList();
+  void rebuildAnimationList();
   void editSelectedClip(const std::function<void(ft::Clip&)>& edit, const QString& text);
   void tick();
 
@@ -185,6 +205,14 @@ private:
   QCheckBox* loop_ = nullptr;
   QPushButton* play_ = nullptr;
   QLabel* timeLabel_ = nullptr;
+  QMenu* animationMenu_ = nullptr;
+  QTabWidget* inspector_ = nullptr;
+  QWidget* keysBox_ = nullptr;
+  QComboBox* keyPose_ = nullptr;
+  QSpinBox* keyIndex_ = nullptr;
+  QLabel* keyTime_ = nullptr;
+  QDoubleSpinBox* keyWeight_ = nullptr;
+  QPushButton* expand_ = nullptr;
 
   QAction* linkAction_ = nullptr;
   QAction* regionsAction_ = nullptr;

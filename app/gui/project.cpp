@@ -4,6 +4,8 @@
 
 #include "facetransfer/error.h"
 #include "facetransfer/io.h"
+#include "facetransfer/livelink.h"
+#include "facetransfer/obj_sequence.h"
 
 #include <QDir>
 #include <QFileInfo>
@@ -48,6 +50,34 @@ QString readText(const QString& path) {
 
 QString relativeOrEmpty(const QDir& dir, const QString& path) {
   return path.isEmpty() ? QString() : dir.relativeFilePath(path);
+}
+
+// A weight-driven sequence's keys over the columns `keep` says (in base
+// order); the poses it never moves are left out unless kept.
+ft::ClipKeys clipKeys(const ft::Sequence& seq, const std::vector<std::string>& poseNames, std::vector<char> keep) {
+  keep.resize(poseNames.size(), 0);
+  for (const auto& row : seq.weights)
+    for (size_t p = 0; p < row.size() && p < keep.size(); ++p)
+      if (row[p] != 0) keep[p] = 1;
+  ft::ClipKeys k;
+  k.times = seq.times;
+  k.step = seq.interpolation == ft::Sequence::Interpolation::Step;
+  std::vector<size_t> cols;
+  for (size_t p = 0; p < keep.size(); ++p)
+    if (keep[p]) cols.push_back(p), k.poses.push_back(poseNames[p]);
+  for (const auto& row : seq.weights) {
+    std::vector<double> r;
+    r.reserve(cols.size());
+    for (size_t c : cols) r.push_back(c < row.size() ? row[c] : 0.0);
+    k.weights.push_back(std::move(r));
+  }
+  // Times from the animation's start: a take recorded from 12.5 s still
+  // starts where its clip starts.
+  if (!k.times.empty()) {
+    const double t0 = k.times.front();
+    for (double& t : k.times) t -= t0;
+  }
+  return k;
 }
 
 QString resolve(const QString& baseDir, const std::string& p) {
@@ -161,15 +191,136 @@ std::vector<std::string> Project::poseNames() const {
 void Project::loadBase(const QString& path, const QString& shapesDir) {
   auto b = std::make_shared<ft::BaseModel>(ft::loadBase(path.toStdString(), shapesDir.toStdString()));
   base_ = std::move(b);
+  keyPoseStart_ = int(base_->poses.size());
+  // The base glTF's own weight animations are there from the start.
+  animations_.clear();
+  const std::vector<std::string> names = poseNames();
+  for (const auto& seq : base_->sequences) {
+    if (!seq.weightDriven() || seq.times.empty()) continue;
+    Animation a;
+    a.name = uniqueAnimationName(seq.name.empty() ? QStringLiteral("animation") : QString::fromStdString(seq.name));
+    a.kind = QStringLiteral("gltf");
+    a.keys = clipKeys(seq, names, {});
+    if (!a.keys.poses.empty()) animations_.push_back(std::move(a));
+  }
   basePath_ = QFileInfo(path).absoluteFilePath();
   shapesDir_ = shapesDir.isEmpty() ? QString() : QFileInfo(shapesDir).absoluteFilePath();
   points_[0].fill(-1);
   setup_.reset();
   transferred_.clear();
   emit baseChanged();
+  emit animationsChanged();
   emit landmarksChanged(Model::Base);
   emit setupChanged();
   markEdited();
+}
+
+QString Project::uniqueAnimationName(const QString& wanted) const {
+  auto taken = [this](const QString& n) {
+    for (const auto& a : animations_)
+      if (a.name == n) return true;
+    return false;
+  };
+  QString name = wanted;
+  for (int k = 2; taken(name); ++k) name = QStringLiteral("%1 (%2)").arg(wanted).arg(k);
+  return name;
+}
+
+QStringList Project::importLiveLink(const QString& csv, double fps) {
+  const std::string file = csv.toStdString();
+  if (!base_) throw ft::InputError(file, "open a base before a Live Link take");
+  const ft::LiveLinkTake take = ft::readLiveLinkCsv(file, fps);
+  // The take drives the base's own poses, not the frames of an OBJ sequence.
+  std::vector<std::string> names = poseNames();
+  names.resize(size_t(keyPoseStart_));
+  const ft::ChannelMapping m = ft::mapChannels(take.channels, names);
+  if (m.mappedCount() == 0)
+    throw ft::InputError(file, "none of its " + std::to_string(take.channels.size()) +
+                                   " channels matches a pose of the base");
+  if (take.times.empty()) throw ft::InputError(file, "the take has no rows");
+  const ft::Sequence seq = ft::liveLinkSequence(take, m, names.size());
+  std::vector<char> keep(names.size(), 0);
+  for (const auto& ps : m.poses)
+    for (int p : ps) keep[size_t(p)] = 1;
+  Animation a;
+  a.name = uniqueAnimationName(QFileInfo(csv).completeBaseName());
+  a.kind = QStringLiteral("livelink");
+  a.source = QFileInfo(csv).absoluteFilePath();
+  a.fps = fps;
+  a.keys = clipKeys(seq, names, keep);
+  animations_.push_back(std::move(a));
+  QStringList notes;
+  notes << QObject::tr("%1 of %2 channels drive poses").arg(m.mappedCount()).arg(take.channels.size());
+  auto list = [](const std::vector<std::string>& v) {
+    QStringList l;
+    for (const auto& s : v) l << QString::fromStdString(s);
+    return l.join(QStringLiteral(", "));
+  };
+  if (!m.unmapped.empty())
+    notes << QObject::tr("%1 channel(s) match no pose and are dropped: %2").arg(m.unmapped.size()).arg(list(m.unmapped));
+  if (!m.rotations.empty()) notes << QObject::tr("head and eye rotations ignored: %1").arg(list(m.rotations));
+  emit animationsChanged();
+  markEdited();
+  return notes;
+}
+
+QStringList Project::importObjSequence(const QString& dir, double fps) {
+  const std::string folder = dir.toStdString();
+  if (!base_) throw ft::InputError(folder, "open a base before an OBJ sequence of it");
+  const ft::ObjSequenceFolder f = ft::scanObjSequence(folder);
+  if (f.files.size() > size_t(kMaxObjSequenceFrames))
+    throw ft::InputError(folder, std::to_string(f.files.size()) + " frames: the app takes at most " +
+                                     std::to_string(kMaxObjSequenceFrames) + " (the CLI's --base-obj-seq takes any number)");
+  const double rate = fps > 0 ? fps : f.manifestFps > 0 ? f.manifestFps : 30;
+  // Frames move away from the base neutral, so the first may already be an expression.
+  const ft::Sequence seq = ft::readObjSequence(f, base_->neutral.positions, rate);
+  auto b = std::make_shared<ft::BaseModel>(*base_);
+  ft::ClipKeys keys;
+  keys.times = seq.times;
+  for (size_t k = 0; k < seq.positions.size(); ++k) {
+    ft::Pose pose;
+    pose.name = QFileInfo(QString::fromStdString(f.files[k])).completeBaseName().toStdString();
+    if (b->poseIndex(pose.name) >= 0)
+      throw ft::InputError(f.files[k], "its name '" + pose.name + "' is already a pose of the base (imported twice?)");
+    pose.displacement.resize(seq.positions[k].size());
+    for (size_t v = 0; v < pose.displacement.size(); ++v)
+      pose.displacement[v] = seq.positions[k][v] - base_->neutral.positions[v];
+    keys.poses.push_back(pose.name);
+    b->poses.push_back(std::move(pose));
+  }
+  // Frame k is weight 1 on its own key pose: linear blending between keys
+  // is then linear blending between frames, as the CLI plays them.
+  for (size_t k = 0; k < keys.poses.size(); ++k) {
+    std::vector<double> row(keys.poses.size(), 0.0);
+    row[k] = 1;
+    keys.weights.push_back(std::move(row));
+  }
+  if (!keys.times.empty()) {
+    const double t0 = keys.times.front();
+    for (double& t : keys.times) t -= t0;
+  }
+  const size_t before = base_->poses.size();
+  base_ = std::move(b);
+  if (setup_ && transferred_.size() == before)
+    for (size_t k = before; k < base_->poses.size(); ++k)
+      transferred_.push_back(setup_->transferDisplacement(base_->poses[k].displacement));
+  Animation a;
+  a.name = uniqueAnimationName(QString::fromStdString(f.name));
+  a.kind = QStringLiteral("obj_sequence");
+  a.source = QFileInfo(dir).absoluteFilePath();
+  a.fps = rate;
+  a.keys = std::move(keys);
+  animations_.push_back(std::move(a));
+  QStringList notes;
+  notes << QObject::tr("%1 frames at %2 fps").arg(f.files.size()).arg(rate);
+  if (f.missingCount)
+    notes << QObject::tr("%1 frame number(s) missing between %2 and %3: the frames around them are blended")
+                 .arg(f.missingCount).arg(f.frames.front()).arg(f.frames.back());
+  emit posesChanged();
+  emit animationsChanged();
+  if (setup_) emit setupChanged();
+  markEdited();
+  return notes;
 }
 
 void Project::loadTarget(const QString& path) {
@@ -276,6 +427,8 @@ void Project::clear() {
   clearGroundTruth();
   base_.reset();
   target_.reset();
+  keyPoseStart_ = 0;
+  animations_.clear();
   points_[0].fill(-1);
   points_[1].fill(-1);
   settings_ = ft::Settings{};
@@ -284,6 +437,7 @@ void Project::clear() {
   transferred_.clear();
   undo_.clear();
   emit baseChanged();
+  emit animationsChanged();
   emit targetChanged();
   emit landmarksChanged(Model::Base);
   emit landmarksChanged(Model::Target);
@@ -305,6 +459,13 @@ std::string Project::toJson(const QString& relativeTo) const {
   if (base_) j["base"]["landmarks"] = json::parse(ft::landmarksToJson(landmarks(Model::Base)));
   if (target_) j["target"]["landmarks"] = json::parse(ft::landmarksToJson(landmarks(Model::Target)));
   if (!truthDir_.isEmpty()) j["target"]["truth"] = relativeOrEmpty(dir, truthDir_).toStdString();
+  // Imported animations are read again on opening (an OBJ sequence's
+  // frames are poses the timeline refers to); the glTF's own come with it.
+  json anims = json::array();
+  for (const auto& a : animations_)
+    if (!a.source.isEmpty())
+      anims.push_back({{a.kind.toStdString(), relativeOrEmpty(dir, a.source).toStdString()}, {"fps", a.fps}});
+  if (!anims.empty()) j["base"]["animations"] = anims;
   const auto& s = settings_;
   j["settings"] = {{"method", ft::toString(s.method)},
                    {"radius", s.cluster.radius},
@@ -331,6 +492,12 @@ void Project::fromJson(const std::string& text, const QString& file, const QStri
     if (!targetPath.isEmpty()) loadTarget(targetPath);
     if (base_ && !pf.baseLandmarks.empty())
       setPoints(Model::Base, toPoints(ft::parseLandmarks(pf.baseLandmarks, f, base_->neutral)));
+    for (const auto& a : pf.baseAnimations) {
+      if (!base_) throw ft::InputError(f, "base animations without a base mesh");
+      const QString path = resolve(baseDir, a.path);
+      if (a.kind == "livelink") importLiveLink(path, a.fps);
+      else importObjSequence(path, a.fps);
+    }
     if (target_ && !pf.targetLandmarks.empty())
       setPoints(Model::Target, toPoints(ft::parseLandmarks(pf.targetLandmarks, f, *target_)));
     if (target_ && !pf.targetTruth.empty()) loadGroundTruth(resolve(baseDir, pf.targetTruth));

@@ -67,7 +67,36 @@ public:
   std::shared_ptr<const ft::BaseModel> baseShared() const { return base_; }
   std::shared_ptr<const ft::Mesh> targetShared() const { return target_; }
   const ft::Mesh* mesh(Model m) const;
+  /// Every pose of the base, the frames of imported OBJ sequences included
+  /// (what the timeline, the transfer and the exports index by).
   std::vector<std::string> poseNames() const;
+  /// Poses from this index on are frames of imported OBJ sequences: key
+  /// shapes of an animation, not poses one places by hand.
+  int keyPoseStart() const { return keyPoseStart_; }
+
+  // === Base animations (issue 3): each goes on the timeline as one clip
+  struct Animation {
+    QString name;    ///< the clip's label; unique in the project
+    QString kind;    ///< "gltf", "livelink" or "obj_sequence"
+    QString source;  ///< the file or folder imported ("" for the base glTF's own)
+    double fps = 0;  ///< the rate it was imported at (0 for glTF)
+    ft::ClipKeys keys;
+  };
+  const std::vector<Animation>& animations() const { return animations_; }
+  /// A Live Link Face CSV (livelink.h): its channels drive the base's poses
+  /// of the same (normalised) names. \return notes for the user: channels
+  /// that drive nothing, rotations ignored. \throw ft::InputError naming the
+  /// file: no base, unreadable, or no channel matches a pose.
+  QStringList importLiveLink(const QString& csv, double fps = 60);
+  /// A folder of OBJ frames of the base (obj_sequence.h). Each frame joins
+  /// the base as a key pose named after its file ("frame_0001"), and the
+  /// animation blends from each frame to the next, so the transfer carries
+  /// it exactly (it is linear). With a setup, the new poses are transferred
+  /// at once. fps 0: the manifest's, else 30. \throw ft::InputError naming
+  /// the folder or frame: no base, a vertex count that differs, a frame
+  /// named like a pose, more than kMaxObjSequenceFrames frames.
+  QStringList importObjSequence(const QString& dir, double fps = 0);
+  static constexpr int kMaxObjSequenceFrames = 1000;
 
   // === Landmarks (use SetPointCommand for user edits)
   const PointArray& points(Model m) const { return points_[int(m)]; }
@@ -110,12 +139,16 @@ signals:
   void settingsChanged();
   void setupChanged();
   void groundTruthChanged();
+  /// Poses were added to the base (an OBJ sequence's frames).
+  void posesChanged();
+  void animationsChanged();
   void modifiedChanged(bool modified);
   /// Any edit of the document's content (drives the debounced autosave).
   void edited();
 
 private:
   void markEdited();
+  QString uniqueAnimationName(const QString& wanted) const;
 
   struct GroundTruth {
     ft::EvalCase evalCase;
@@ -126,6 +159,8 @@ private:
   std::shared_ptr<const GroundTruth> truth_;
   std::shared_ptr<const ft::BaseModel> base_;
   std::shared_ptr<const ft::Mesh> target_;
+  int keyPoseStart_ = 0;
+  std::vector<Animation> animations_;
   PointArray points_[2];
   ft::Settings settings_;
   ft::Timeline timeline_;

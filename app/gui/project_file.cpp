@@ -84,6 +84,29 @@ ProjectFile parseProjectFile(const std::string& text, const std::string& file) {
   p.targetMesh = stringAt(jt, "mesh", "target", file);
   p.targetTruth = stringAt(jt, "truth", "target", file);
   if (const json* l = objectAt(jb, "landmarks", file, false)) p.baseLandmarks = l->dump();
+  if (const auto it = jb.find("animations"); it != jb.end()) {
+    if (!it->is_array()) throw ft::InputError(file, "base.animations must be a list");
+    for (const json& a : *it) {
+      const std::string where = "base.animations[" + std::to_string(p.baseAnimations.size()) + "]";
+      if (!a.is_object()) throw ft::InputError(file, where + " must be an object");
+      AnimationSource s;
+      for (const char* kind : {"livelink", "obj_sequence"})
+        if (a.contains(kind)) {
+          if (!s.kind.empty()) throw ft::InputError(file, where + " names both a Live Link take and an OBJ sequence");
+          s.kind = kind;
+          s.path = stringAt(a, kind, where, file);
+        }
+      if (s.kind.empty() || s.path.empty())
+        throw ft::InputError(file, where + " needs \"livelink\": a CSV file or \"obj_sequence\": a folder");
+      const auto fps = a.find("fps");
+      if (fps != a.end()) {
+        if (!fps->is_number() || !(fps->get<double>() >= 0 && fps->get<double>() <= 1000))
+          throw ft::InputError(file, where + ".fps must be a number in 0..1000");
+        s.fps = fps->get<double>();
+      }
+      p.baseAnimations.push_back(std::move(s));
+    }
+  }
   if (const json* l = objectAt(jt, "landmarks", file, false)) p.targetLandmarks = l->dump();
   if (const json* js = objectAt(j, "settings", file, false)) p.settings = parseSettings(*js, file);
   if (const json* jl = objectAt(j, "timeline", file, false)) p.timeline = ft::parseTimeline(jl->dump(), file);

@@ -7,8 +7,16 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace ftgui {
+
+/// An animation imported into the base: "livelink" (a CSV) or
+/// "obj_sequence" (a folder), read again when the project opens.
+struct AnimationSource {
+  std::string kind, path;  ///< path as written (relative to the project's folder, or absolute)
+  double fps = 0;          ///< the import's frame rate; 0: the source's own
+};
 
 struct ProjectFile {
   std::string baseMesh, baseShapes, targetMesh;  ///< as written: relative to the project's folder, or absolute
@@ -16,6 +24,7 @@ struct ProjectFile {
   /// absent); they are checked against their mesh once it is loaded.
   std::string baseLandmarks, targetLandmarks;
   std::string targetTruth;  ///< ground-truth folder for the error heatmap ("" if none)
+  std::vector<AnimationSource> baseAnimations;
   std::optional<ft::Settings> settings;
   std::optional<ft::Timeline> timeline;
   std::string autosaveOf;  ///< set in autosaves: the project file they stand for

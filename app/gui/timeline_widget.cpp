@@ -47,6 +47,13 @@ void TimelineWidget::setSelected(int clip) {
   emit selectionChanged(clip);
 }
 
+void TimelineWidget::setSelectedKey(int column, int key) {
+  if (column == keyColumn_ && key == key_) return;
+  keyColumn_ = column;
+  key_ = key;
+  update();
+}
+
 void TimelineWidget::setPixelsPerSecond(double pps) {
   pps_ = std::clamp(pps, 10.0, 1000.0);
   updateGeometry();
@@ -121,8 +128,12 @@ void TimelineWidget::paintEvent(QPaintEvent*) {
     p.setPen(QPen(int(i) == selected_ ? QColor(255, 255, 255) : col.darker(160), int(i) == selected_ ? 2 : 1));
     p.setBrush(col.darker(130));
     p.drawRoundedRect(r, 4, 4);
-    QPolygonF env;
     const int steps = std::max(2, int(r.width() / 3));
+    if (c.isAnimation()) {
+      paintAnimation(p, int(i), r, col, steps);
+      continue;
+    }
+    QPolygonF env;
     for (int k = 0; k <= steps; ++k) {
       const double t = c.start + (c.end - c.start) * k / steps;
       const double w = std::clamp(c.weightAt(t) / std::max(1.0, std::abs(c.weight)), 0.0, 1.0);
@@ -141,6 +152,69 @@ void TimelineWidget::paintEvent(QPaintEvent*) {
   p.drawLine(QPointF(x, 0), QPointF(x, height()));
   p.setBrush(QColor(255, 80, 60));
   p.drawPolygon(QPolygonF({QPointF(x - 6, 0), QPointF(x + 6, 0), QPointF(x, 8)}));
+}
+
+void TimelineWidget::paintAnimation(QPainter& p, int i, const QRectF& r, const QColor& col, int steps) {
+  const ft::Clip& c = project_->timeline().clips[size_t(i)];
+  // Hatched, so an animation does not pass for a pose clip.
+  p.setPen(Qt::NoPen);
+  p.setBrush(QBrush(col.darker(160), Qt::BDiagPattern));
+  p.drawRoundedRect(r, 4, 4);
+  // The label on a dark plate under the curves: the curves and the
+  // selected key stay in view, the text stays readable.
+  const QString label = QStringLiteral("▶ %1  (%2 keys, %3 poses)  ×%4")
+                            .arg(QString::fromStdString(c.pose))
+                            .arg(c.keys.times.size())
+                            .arg(c.keys.poses.size())
+                            .arg(c.weight, 0, 'g', 3);
+  const QRect box = p.fontMetrics().boundingRect(label);
+  const QRectF text = QRectF(box).adjusted(-3, 0, 3, 0).translated(r.left() + 6, r.top() + 2 - box.top());
+  p.setPen(Qt::NoPen);
+  p.setBrush(QColor(20, 20, 24, 170));
+  p.drawRoundedRect(text.intersected(r), 3, 3);
+  p.setPen(QColor(255, 255, 255));
+  p.drawText(r.adjusted(6, 2, -4, 0), Qt::AlignTop | Qt::AlignLeft, label);
+  // The selected pose's curve on the selected clip, else the largest
+  // weight of any pose, scaled to the clip's largest key.
+  const int column = i == selected_ ? keyColumn_ : -1;
+  const bool one = column >= 0 && column < int(c.keys.poses.size());
+  double top = 1e-9;
+  for (const auto& row : c.keys.weights)
+    for (size_t k = 0; k < row.size(); ++k)
+      if (!one || int(k) == column) top = std::max(top, std::abs(row[k]));
+  auto level = [&](const std::vector<double>& v) {
+    double x = 0;
+    for (size_t k = 0; k < v.size(); ++k)
+      if (!one || int(k) == column) x = std::max(x, std::abs(v[k]));
+    return std::clamp(x / top, 0.0, 1.0);
+  };
+  auto yOf = [&](double l) { return r.bottom() - 3 - l * (r.height() - 6); };
+  QPolygonF curve;
+  for (int k = 0; k <= steps; ++k) {
+    const double t = c.start + (c.end - c.start) * k / steps;
+    curve << QPointF(timeToX(t), yOf(level(c.keys.valuesAt(c.offset + t - c.start))));
+  }
+  p.setPen(QPen(col.lighter(160), 1.5));
+  p.setBrush(Qt::NoBrush);
+  p.drawPolyline(curve);
+  // Key ticks along the bottom edge, when they are not packed too tightly.
+  const auto& times = c.keys.times;
+  const bool ticks = times.size() < 2 || (times.back() - times.front()) / double(times.size() - 1) * pps_ >= 3;
+  p.setPen(QPen(col.lighter(180), 1));
+  for (size_t k = 0; k < times.size(); ++k) {
+    const double t = c.timeOfKey(times[k]);
+    if (t < c.start - 1e-9 || t > c.end + 1e-9) continue;
+    const double x = timeToX(t);
+    if (ticks) p.drawLine(QPointF(x, r.bottom() - 4), QPointF(x, r.bottom()));
+    if (i == selected_ && int(k) == key_) {
+      const double y = one ? yOf(std::clamp(std::abs(c.keys.weights[k][size_t(column)]) / top, 0.0, 1.0))
+                           : yOf(level(c.keys.weights[k]));
+      p.setPen(QPen(QColor(255, 255, 255), 1.5));
+      p.setBrush(QColor(255, 210, 60));
+      p.drawPolygon(QPolygonF({QPointF(x, y - 5), QPointF(x + 5, y), QPointF(x, y + 5), QPointF(x - 5, y)}));
+      p.setPen(QPen(col.lighter(180), 1));
+    }
+  }
 }
 
 void TimelineWidget::mousePressEvent(QMouseEvent* e) {
@@ -198,6 +272,17 @@ void TimelineWidget::mouseMoveEvent(QMouseEvent* e) {
     const double len = c.end - c.start;
     c.start = std::max(0.0, grabClip_.start + dt);
     c.end = c.start + len;
+  } else if (c.isAnimation()) {
+    // Trimming: the keys stay where they are on the timeline, the edges
+    // only cover or uncover them, and never go past the animation's ends.
+    if (drag_ == Drag::ResizeStart) {
+      const double lo = std::max(0.0, grabClip_.start - grabClip_.offset);
+      c.start = std::clamp(grabClip_.start + dt, lo, c.end - kMinLength);
+      c.offset = grabClip_.offset + (c.start - grabClip_.start);
+    } else {
+      const double hi = std::max(c.start + kMinLength, c.timeOfKey(c.keys.duration()));
+      c.end = std::clamp(grabClip_.end + dt, c.start + kMinLength, hi);
+    }
   } else if (drag_ == Drag::ResizeStart) {
     c.start = std::clamp(grabClip_.start + dt, 0.0, c.end - kMinLength);
   } else {

@@ -1,10 +1,14 @@
 // METHOD.md §5 pose-to-pose animation: clips painted on tracks over a time
 // ruler. Drag a clip to move it, its edges to resize it, the ruler to scrub.
 // Overlapping clips are allowed (their weights add) and get their own lanes.
+// An animation clip (a whole base animation) shows its curves and key ticks;
+// dragging its front edge trims it rather than stretching it.
 #pragma once
 #include "project.h"
 
 #include <QWidget>
+
+class QPainter;
 
 namespace ftgui {
 
@@ -19,6 +23,11 @@ public:
   void setSelected(int clip);
   double pixelsPerSecond() const { return pps_; }
   void setPixelsPerSecond(double pps);
+  /// The key shown as selected on the selected animation clip: column
+  /// (pose) and key index, -1 for none. Only drawn, not edited, here.
+  void setSelectedKey(int column, int key);
+  int selectedKeyColumn() const { return keyColumn_; }
+  int selectedKey() const { return key_; }
 
   /// Geometry used by painting and hit tests (widget coordinates).
   QRectF clipRect(int clip) const;
@@ -44,10 +53,12 @@ protected:
 private:
   enum class Drag { None, Scrub, Move, ResizeStart, ResizeEnd };
   void layoutLanes();
+  void paintAnimation(QPainter& p, int clip, const QRectF& r, const QColor& color, int steps);
 
   Project* project_;
   double time_ = 0, pps_ = 100;
   int selected_ = -1;
+  int keyColumn_ = -1, key_ = -1;
   std::vector<int> lane_;  // per clip
   int laneCount_ = 1;
   Drag drag_ = Drag::None;

@@ -10,6 +10,7 @@
 #include "mesh_view.h"
 #include "timeline_widget.h"
 
+#include "facetransfer/base_model.h"
 #include "facetransfer/eval.h"
 #include "facetransfer/gltf_io.h"
 #include "facetransfer/io.h"
@@ -27,7 +28,12 @@
 #include <QAction>
 #include <QLabel>
 #include <QStatusBar>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QListWidget>
 #include <QSignalSpy>
+#include <QSpinBox>
+#include <QTextStream>
 #include <vtkActor2DCollection.h>
 #include <vtkCallbackCommand.h>
 #include <vtkRenderWindow.h>
@@ -61,6 +67,9 @@ private slots:
   void hiddenGlyphIsNotGrabbed();
   void overlappingClipsAdd();
   void timelineDragIsUndoable();
+  void liveLinkTakeAsOneClip();
+  void objSequenceAsOneClip();
+  void gltfAnimationAsOneClip();
   void exportGlbAndObjSequence();
   void projectRoundTrip();
   void autosaveRecovery();
@@ -404,6 +413,323 @@ void GuiTest::timelineDragIsUndoable() {
   QVERIFY(std::abs(w_->project()->timeline().clips[1].start - (start + 0.5)) < 0.05);
   w_->project()->undoStack()->undo();
   QCOMPARE(w_->project()->timeline().clips[1].start, start);
+}
+
+namespace {
+
+// A Live Link Face take of 2 s at 60 fps: the jaw opens steadily, the left
+// eye blinks every half second, the left smile is recorded but never moves,
+// and the head turns (a rotation, which drives no pose).
+QString writeTake(const QString& path) {
+  QFile f(path);
+  if (!f.open(QIODevice::WriteOnly)) return {};
+  QTextStream out(&f);
+  out << "Timecode,BlendShapeCount,EyeBlinkLeft,JawOpen,MouthSmileLeft,HeadYaw\n";
+  for (int k = 0; k < 120; ++k)
+    out << QStringLiteral("01:00:%1:%2.000,3,%3,%4,0,0.1\n")
+               .arg(k / 60, 2, 10, QChar('0'))
+               .arg(k % 60, 2, 10, QChar('0'))
+               .arg((k % 30) / 29.0, 0, 'g', 17)
+               .arg(k / 119.0, 0, 'g', 17);
+  return path;
+}
+
+// Press at `from`, one move, release at `to`: a drag on the timeline.
+void dragOn(QWidget* w, QPoint from, QPoint to) {
+  QTest::mousePress(w, Qt::LeftButton, Qt::NoModifier, from);
+  QMouseEvent move(QEvent::MouseMove, to, w->mapToGlobal(to), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(w, &move);
+  QTest::mouseRelease(w, Qt::LeftButton, Qt::NoModifier, to);
+}
+
+// One clip's weight of every pose at t.
+std::vector<double> clipWeights(const ft::Clip& c, double t, const std::vector<std::string>& names) {
+  std::vector<double> w(names.size(), 0.0);
+  c.addWeightsAt(t, names, w);
+  return w;
+}
+
+bool near(const std::vector<double>& a, const std::vector<double>& b, double tol = 1e-9) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (!(std::abs(a[i] - b[i]) <= tol)) return false;
+  return true;
+}
+
+double maxDistance(const ft::Points& a, const ft::Points& b) {
+  double d = 0;
+  for (size_t i = 0; i < a.size(); ++i) d = std::max(d, (a[i] - b[i]).norm());
+  return d;
+}
+
+}  // namespace
+
+void GuiTest::liveLinkTakeAsOneClip() {
+  MainWindow m;
+  m.setPromptsEnabled(false);
+  m.resize(1200, 760);
+  m.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&m));
+  QVERIFY(m.openProject(QStringLiteral(FT_SOURCE_DIR "/data/demo.ftproj")));
+  QVERIFY(m.computeSetupBlocking());
+  Project* pr = m.project();
+  pr->setTimeline(ft::Timeline{});
+  const QString csv = writeTake(tmp_.filePath("take.csv"));
+  QVERIFY(m.importLiveLink(csv));
+  QCOMPARE(int(pr->animations().size()), 1);
+  const Project::Animation& a = pr->animations()[0];
+  QCOMPARE(a.kind, QStringLiteral("livelink"));
+  QCOMPARE(a.name, QStringLiteral("take"));
+  // The mapped poses, in base order; the head rotation drives none.
+  QCOMPARE(a.keys.poses, (std::vector<std::string>{"eyeBlink_L", "jawOpen", "mouthSmile_L"}));
+  QCOMPARE(a.keys.times.size(), size_t(120));
+  QVERIFY(std::abs(a.keys.duration() - 119 / 60.0) < 1e-9);
+  QVERIFY(std::abs(a.keys.weights[60][1] - 60 / 119.0) < 1e-12);
+  QVERIFY(std::abs(a.keys.weights[45][0] - 15 / 29.0) < 1e-12);
+
+  // One clip, at 1 s, as long as the take.
+  m.addAnimationClip(0, 1.0);
+  QCOMPARE(int(pr->timeline().clips.size()), 1);
+  const ft::Clip clip = pr->timeline().clips[0];
+  QVERIFY(clip.isAnimation());
+  QCOMPARE(clip.start, 1.0);
+  QVERIFY(std::abs(clip.end - (1.0 + 119 / 60.0)) < 1e-12);
+  QCOMPARE(m.timelineWidget()->selected(), 0);
+
+  // Scrubbed to key 60, the target is neutral + the take's weights there
+  // times the transferred poses.
+  const auto names = pr->poseNames();
+  auto expectedAt = [&](double t) {
+    ft::Points out;
+    ft::evaluateFrame(pr->target()->positions, pr->transferredPoses(), pr->timeline().weightsAt(t, names), out);
+    return out;
+  };
+  const int jaw = pr->base()->poseIndex("jawOpen"), blink = pr->base()->poseIndex("eyeBlink_L");
+  m.setTime(1.0 + 1.0);
+  {
+    const auto w = pr->timeline().weightsAt(2.0, names);
+    QVERIFY(std::abs(w[size_t(jaw)] - 60 / 119.0) < 1e-9);
+    QVERIFY(std::abs(w[size_t(blink)] - 0.0) < 1e-9);  // row 60 starts a blink
+    QVERIFY(maxDistance(m.view(Model::Target)->positions(), expectedAt(2.0)) < 1e-12);
+    QVERIFY(maxDistance(m.view(Model::Target)->positions(), pr->target()->positions) > 0);
+  }
+
+  // Moved by a drag: the same curves half a second later; one undo step.
+  TimelineWidget* tl = m.timelineWidget();
+  const double pps = tl->pixelsPerSecond();
+  const QPoint mid = tl->clipRect(0).center().toPoint();
+  dragOn(tl, mid, mid + QPoint(int(pps * 0.5), 0));
+  QVERIFY(std::abs(pr->timeline().clips[0].start - 1.5) < 1e-9);
+  QCOMPARE(pr->timeline().clips[0].offset, 0.0);
+  QVERIFY(near(pr->timeline().weightsAt(2.5, names), clipWeights(clip, 2.0, names)));
+  pr->undoStack()->undo();
+  QCOMPARE(pr->timeline().clips[0].start, 1.0);
+
+  // Trimmed from the front by 0.5 s: the keys stay where they were.
+  const QRectF r = tl->clipRect(0);
+  const QPoint edge(int(r.left()) + 2, int(r.center().y()));
+  const int beforeTrim = pr->undoStack()->index();
+  dragOn(tl, edge, edge + QPoint(int(pps * 0.5), 0));
+  const ft::Clip trimmed = pr->timeline().clips[0];
+  QVERIFY(std::abs(trimmed.start - 1.5) < 1e-9);
+  QVERIFY(std::abs(trimmed.offset - 0.5) < 1e-9);
+  QCOMPARE(trimmed.end, clip.end);
+  QCOMPARE(pr->timeline().weightsAt(1.4, names), std::vector<double>(names.size(), 0.0));
+  for (double t : {1.6, 2.0, 2.9}) QVERIFY(near(pr->timeline().weightsAt(t, names), clipWeights(clip, t, names)));
+  // The end cannot be pulled past the take's last key.
+  const QRectF r2 = tl->clipRect(0);
+  const QPoint end(int(r2.right()) - 2, int(r2.center().y()));
+  dragOn(tl, end, end + QPoint(int(pps * 2), 0));
+  QVERIFY(std::abs(pr->timeline().clips[0].end - clip.end) < 1e-9);
+  while (pr->undoStack()->index() > beforeTrim) pr->undoStack()->undo();
+  QCOMPARE(pr->timeline().clips[0].offset, 0.0);
+  QCOMPARE(pr->timeline().clips[0].start, 1.0);
+
+  // Keys are editable: the key editor's widgets edit the clip, undoably.
+  m.selectClipKey(1, 60);  // jawOpen, key 61
+  QVERIFY(std::abs(m.timelineWidget()->time() - 2.0) < 1e-9);  // the cursor went to the key
+  auto* keyWeight = m.findChild<QDoubleSpinBox*>(QStringLiteral("keyWeight"));
+  auto* keyPose = m.findChild<QComboBox*>(QStringLiteral("keyPose"));
+  auto* keyIndex = m.findChild<QSpinBox*>(QStringLiteral("keyIndex"));
+  QVERIFY(keyWeight && keyPose && keyIndex);
+  QCOMPARE(keyPose->currentText(), QStringLiteral("jawOpen"));
+  QCOMPARE(keyIndex->value(), 61);
+  QVERIFY(std::abs(keyWeight->value() - 60 / 119.0) < 1e-3);
+  const int steps = pr->undoStack()->index();
+  keyWeight->setValue(0.9);
+  QCOMPARE(pr->timeline().clips[0].keys.weights[60][1], 0.9);
+  QCOMPARE(pr->undoStack()->index(), steps + 1);
+  QVERIFY(std::abs(pr->timeline().weightsAt(2.0, names)[size_t(jaw)] - 0.9) < 1e-12);
+  QVERIFY(maxDistance(m.view(Model::Target)->positions(), expectedAt(2.0)) < 1e-12);  // the view followed
+  keyPose->setCurrentIndex(0);  // eyeBlink_L at the same key
+  QCOMPARE(keyWeight->value(), 0.0);
+  pr->undoStack()->undo();
+  QVERIFY(std::abs(pr->timeline().clips[0].keys.weights[60][1] - 60 / 119.0) < 1e-12);
+  QVERIFY(!m.setClipKey(0, 3, 0, 1.0));   // no fourth pose
+  QVERIFY(!m.setClipKey(0, 0, 120, 1.0));  // no key 121
+
+  // Expanded: one clip per pose that moves (the smile never does), the same sum.
+  QVERIFY(m.expandAnimationClip(0));
+  const ft::Timeline expanded = pr->timeline();
+  QCOMPARE(int(expanded.clips.size()), 2);
+  QCOMPARE(expanded.clips[0].keys.poses, std::vector<std::string>{"eyeBlink_L"});
+  QCOMPARE(expanded.clips[1].keys.poses, std::vector<std::string>{"jawOpen"});
+  for (double t : {1.0, 1.37, 2.0, 2.5, 2.98}) {
+    QVERIFY(near(expanded.weightsAt(t, names), clipWeights(clip, t, names), 1e-12));
+  }
+  pr->undoStack()->undo();
+  QCOMPARE(int(pr->timeline().clips.size()), 1);
+
+  // Exported frames are the clip's: frame 60 at 30 fps is t = 2 s.
+  const QString dir = tmp_.filePath("take_seq");
+  ft::ObjSequenceOptions o;
+  o.fps = 30;
+  QCOMPARE(exportObjSequence(*pr, dir, 60, 60, o), size_t(1));
+  const ft::Points frame = ft::readObjPositions(QDir(dir).filePath("frame_0060.obj").toStdString());
+  QVERIFY(maxDistance(frame, expectedAt(2.0)) < 1e-3);
+
+  // The project remembers the take and the clip with its keys.
+  const QString file = tmp_.filePath("take.ftproj");
+  QVERIFY(m.saveProject(file));
+  MainWindow other;
+  other.setPromptsEnabled(false);
+  QVERIFY(other.openProject(file));
+  QCOMPARE(int(other.project()->animations().size()), 1);
+  QCOMPARE(other.project()->animations()[0].keys.weights, a.keys.weights);
+  QCOMPARE(int(other.project()->timeline().clips.size()), 1);
+  QCOMPARE(other.project()->timeline().clips[0].keys.weights, pr->timeline().clips[0].keys.weights);
+
+  // A take with nothing the base has is refused, naming the file.
+  const QString none = tmp_.filePath("nothing.csv");
+  {
+    QFile f(none);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("Timecode,BlendShapeCount,TongueOut\n00:00:00:00,1,0.5\n");
+  }
+  QVERIFY(!m.importLiveLink(none));
+  QVERIFY2(m.statusBar()->currentMessage().contains(none), qPrintable(m.statusBar()->currentMessage()));
+  QCOMPARE(int(pr->animations().size()), 1);
+  m.project()->setModified(false);
+  other.project()->setModified(false);
+}
+
+void GuiTest::objSequenceAsOneClip() {
+  MainWindow m;
+  m.setPromptsEnabled(false);
+  m.resize(1200, 760);
+  m.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&m));
+  QVERIFY(m.openProject(QStringLiteral(FT_SOURCE_DIR "/data/demo.ftproj")));
+  QVERIFY(m.computeSetupBlocking());
+  Project* pr = m.project();
+  pr->setTimeline(ft::Timeline{});
+  // Five frames of the base at 10 fps: the jaw opening by quarters.
+  const ft::BaseModel& base = *pr->base();
+  const int jaw = base.poseIndex("jawOpen");
+  const ft::Points jawD = base.poses[size_t(jaw)].displacement;
+  const ft::Points jawT = pr->transferredPoses()[size_t(jaw)];
+  const size_t ownPoses = base.poses.size();
+  const QString dir = tmp_.filePath("jaw_frames");
+  ft::ObjSequenceOptions o;
+  o.name = "jaw";
+  o.fps = 10;
+  ft::writeObjSequence(dir.toStdString(), base.neutral, 5,
+                       [&](size_t k, ft::Points& out) {
+                         out = base.neutral.positions;
+                         for (size_t v = 0; v < out.size(); ++v) out[v] += 0.25 * double(k) * jawD[v];
+                       },
+                       o);
+  QVERIFY(m.importObjSequence(dir));
+  // The frames are key poses: in the setup's transfer, not in the pose list.
+  QCOMPARE(pr->base()->poses.size(), ownPoses + 5);
+  QCOMPARE(pr->transferredPoses().size(), ownPoses + 5);
+  QCOMPARE(m.findChild<QListWidget*>(QStringLiteral("poseList"))->count(), int(ownPoses));
+  const Project::Animation& a = pr->animations().back();
+  QCOMPARE(a.kind, QStringLiteral("obj_sequence"));
+  QCOMPARE(a.keys.poses.front(), std::string("jaw_0001"));
+  QCOMPARE(a.keys.times, (std::vector<double>{0, 0.1, 0.2, 0.3, 0.4}));
+
+  m.addAnimationClip(int(pr->animations().size()) - 1, 0.0);
+  // Between frames 2 and 3 (0.5 and 0.75 of the jaw): 0.625 of it, on the
+  // base as read, and on the target as the transfer is linear.
+  m.setTime(0.25);
+  const ft::Points& shownBase = m.view(Model::Base)->positions();
+  const ft::Points& shownTarget = m.view(Model::Target)->positions();
+  double baseErr = 0, targetErr = 0, jawSize = 0;
+  for (size_t v = 0; v < shownBase.size(); ++v)
+    baseErr = std::max(baseErr, (shownBase[v] - (base.neutral.positions[v] + 0.625 * jawD[v])).norm());
+  for (size_t v = 0; v < shownTarget.size(); ++v) {
+    targetErr = std::max(targetErr, (shownTarget[v] - (pr->target()->positions[v] + 0.625 * jawT[v])).norm());
+    jawSize = std::max(jawSize, jawT[v].norm());
+  }
+  QVERIFY2(baseErr < 1e-4, qPrintable(QString::number(baseErr)));  // OBJ text keeps 6 decimals
+  QVERIFY2(targetErr < 1e-4 * std::max(1.0, jawSize), qPrintable(QString::number(targetErr)));
+  QVERIFY(jawSize > 0);
+
+  // Exports: the glb carries the frames as morph targets; one OBJ per pose does not.
+  const QString glb = tmp_.filePath("jaw.glb");
+  exportGlb(*pr, glb);
+  QCOMPARE(ft::readGltfBase(glb.toStdString()).poses.size(), ownPoses + 5);
+  const QString poses = tmp_.filePath("jaw_poses");
+  QCOMPARE(exportPoseObjs(*pr, poses), ownPoses);
+  QCOMPARE(size_t(QDir(poses).entryList({"*.obj"}, QDir::Files).size()), ownPoses);
+
+  // The same folder twice would make the frame names ambiguous.
+  QVERIFY(!m.importObjSequence(dir));
+  QVERIFY2(m.statusBar()->currentMessage().contains(QStringLiteral("jaw_0001")), qPrintable(m.statusBar()->currentMessage()));
+  // Reopened, the frames come back as poses, so the clip plays the same.
+  const QString file = tmp_.filePath("jaw.ftproj");
+  QVERIFY(m.saveProject(file));
+  MainWindow other;
+  other.setPromptsEnabled(false);
+  QVERIFY(other.openProject(file));
+  QCOMPARE(other.project()->base()->poses.size(), ownPoses + 5);
+  QCOMPARE(other.project()->keyPoseStart(), int(ownPoses));
+  QCOMPARE(other.project()->timeline().weightsAt(0.25, other.project()->poseNames()),
+           pr->timeline().weightsAt(0.25, pr->poseNames()));
+  m.project()->setModified(false);
+  other.project()->setModified(false);
+}
+
+void GuiTest::gltfAnimationAsOneClip() {
+  // The demo base as a glb with a weights animation of its own: it is
+  // offered as an animation as soon as the base is open.
+  const QString demo = QStringLiteral(FT_SOURCE_DIR "/data/demo");
+  const ft::BaseModel obj = ft::loadBase((demo + "/base/neutral.obj").toStdString(), (demo + "/base/shapes").toStdString());
+  std::vector<std::string> names;
+  std::vector<ft::Points> shapes;
+  for (const auto& p : obj.poses) names.push_back(p.name), shapes.push_back(p.displacement);
+  ft::WeightsAnimation anim;
+  anim.name = "talk";
+  anim.times = {0.5, 1.0, 1.5};
+  const int jaw = obj.poseIndex("jawOpen"), smile = obj.poseIndex("mouthSmile_L");
+  for (int k = 0; k < 3; ++k) {
+    std::vector<double> w(names.size(), 0.0);
+    w[size_t(jaw)] = 0.5 * k;
+    w[size_t(smile)] = k == 1 ? 1.0 : 0.0;
+    anim.weights.push_back(w);
+  }
+  const QString glb = tmp_.filePath("talking_base.glb");
+  ft::writeGltf(glb.toStdString(), obj.neutral, obj.neutral.positions, names, shapes, &anim);
+  MainWindow m;
+  m.setPromptsEnabled(false);
+  QVERIFY(m.openBase(glb, QString()));
+  const Project* pr = m.project();
+  QCOMPARE(int(pr->animations().size()), 1);
+  const Project::Animation& a = pr->animations()[0];
+  QCOMPARE(a.name, QStringLiteral("talk"));
+  QCOMPARE(a.kind, QStringLiteral("gltf"));
+  // Only the poses it moves, and times from its first key.
+  QCOMPARE(a.keys.poses, (std::vector<std::string>{"jawOpen", "mouthSmile_L"}));
+  QCOMPARE(a.keys.times, (std::vector<double>{0, 0.5, 1.0}));
+  m.addAnimationClip(0, 2.0);
+  const auto w = pr->timeline().weightsAt(2.75, pr->poseNames());
+  QVERIFY(std::abs(w[size_t(jaw)] - 0.75) < 1e-6);
+  QVERIFY(std::abs(w[size_t(smile)] - 0.5) < 1e-6);
+  // Saved, it is not written as an import: it comes with the base.
+  const nlohmann::json j = nlohmann::json::parse(pr->toJson(tmp_.path()));
+  QVERIFY(!j["base"].contains("animations"));
+  m.project()->setModified(false);
 }
 
 void GuiTest::exportGlbAndObjSequence() {

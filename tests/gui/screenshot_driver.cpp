@@ -3,6 +3,8 @@
 // ImageMagick's `import`. Run under xvfb-run; used for resources/screenshots.
 // Usage: ft_gui_screenshot project out.png [--regions] [--pose N --weight W]
 //        [--time T] [--pick-target P] [--truth DIR --heatmap]
+//        [--preset front|side|top] [--hover-target P] [--livelink CSV]
+//        [--obj-sequence DIR] [--animation-clip START] [--select-key COLUMN:KEY]
 #include "landmark_panel.h"
 #include "main_window.h"
 #include "timeline_widget.h"
@@ -41,6 +43,16 @@ int main(int argc, char** argv) {
     for (const QString& c : opt("--clips").split(',')) {
       const QStringList f = c.split(':');
       w.addClip(QString::fromStdString(w.project()->poseNames()[size_t(f[0].toInt())]), f[1].toDouble(), f[2].toDouble());
+    }
+  }
+  if (!opt("--livelink").isEmpty() && !w.importLiveLink(opt("--livelink"))) return 1;
+  if (!opt("--obj-sequence").isEmpty() && !w.importObjSequence(opt("--obj-sequence"))) return 1;
+  if (!opt("--animation-clip").isEmpty()) {
+    // The last animation of the base (the one just imported) as one clip.
+    w.addAnimationClip(int(w.project()->animations().size()) - 1, opt("--animation-clip").toDouble());
+    if (!opt("--select-key").isEmpty()) {
+      const QStringList k = opt("--select-key").split(':');
+      w.selectClipKey(k[0].toInt(), k[1].toInt());
     }
   }
   if (!opt("--pose").isEmpty()) {

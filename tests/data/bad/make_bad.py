@@ -188,6 +188,12 @@ tl({'format': 'facetransfer-timeline/1', 'clips': [{'pose': 'jawOpen', 'start': 
    'timeline_end_before_start.json')
 tl({'format': 'facetransfer-timeline/1', 'clips': [{'pose': 'jawOpen', 'weight': 1e30}]},
    'timeline_huge_weight.json')
+tl({'format': 'facetransfer-timeline/1', 'clips': [{'pose': 'take', 'start': 0, 'end': 2, 'keys':
+    {'poses': ['jawOpen', 'eyeBlink_L'], 'times': [0, 1], 'weights': [[0, 1], [1]]}}]},
+   'timeline_keys_ragged.json')
+tl({'format': 'facetransfer-timeline/1', 'clips': [{'pose': 'take', 'start': 0, 'end': 2, 'keys':
+    {'poses': ['jawOpen'], 'times': [0, 1, 0.5], 'weights': [[0], [1], [0]]}}]},
+   'timeline_keys_time_goes_back.json')
 write('timeline_empty.json', b'')
 write('timeline_deep_nesting.json', '{"format": "facetransfer-timeline/1", "x": ' + deep + '}')
 
@@ -207,6 +213,7 @@ pj(lambda d: d.__setitem__('base', 'demo/base/neutral.obj'), 'project_base_not_o
 pj(lambda d: d['target'].__setitem__('mesh', 42), 'project_mesh_not_string.ftproj')
 pj(lambda d: d['timeline'].__setitem__('format', None), 'project_timeline_format.ftproj')
 pj(lambda d: d.__setitem__('format', 'facetransfer-project/2'), 'project_wrong_format.ftproj')
+pj(lambda d: d['base'].__setitem__('animations', [{'take': 'take.csv'}]), 'project_animation_unknown.ftproj')
 write('project_garbage.ftproj', garbage)
 
 # --- Live Link Face CSV (readLiveLinkCsv)
