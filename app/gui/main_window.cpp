@@ -89,7 +89,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(&project_, &Project::setupChanged, this, &MainWindow::onSetupChanged);
   connect(&project_, &Project::landmarksChanged, this, [this](Model m) {
     refreshGlyphs(m);
-    views_[int(m)]->render();
+    views_[int(m)]->requestRender();
   });
   connect(&project_, &Project::settingsChanged, this, &MainWindow::writeSettingsWidgets);
   connect(&project_, &Project::timelineChanged, this, [this] {
@@ -959,8 +959,8 @@ void MainWindow::onTargetHovered(int v) {
     hoverStatus_->setText(hoverStatus_->fontMetrics().elidedText(text, Qt::ElideRight, hoverStatus_->maximumWidth()));
   }
   // Only the views whose marker moved are drawn again.
-  if (baseChanged) views_[0]->render();
-  if (targetChanged) views_[1]->render();
+  if (baseChanged) views_[0]->requestRender();
+  if (targetChanged) views_[1]->requestRender();
 }
 
 void MainWindow::refreshRegions() {
@@ -990,13 +990,15 @@ void MainWindow::syncCamera(int from) {
   if (!views_[from]->hasMesh() || !views_[to]->hasMesh()) return;
   syncing_ = true;
   views_[to]->followCamera(*views_[from]);
-  views_[to]->render();
+  views_[to]->requestRender();
   syncing_ = false;
 }
 
 void MainWindow::renderBoth() {
-  views_[0]->render();
-  views_[1]->render();
+  // Deferred: the several changes of one user action (a new setup recolours
+  // and re-poses both views) cost one render per view, not one each.
+  views_[0]->requestRender();
+  views_[1]->requestRender();
 }
 
 QImage MainWindow::renderViews() {
@@ -1050,7 +1052,7 @@ void MainWindow::updatePreview() {
 void MainWindow::setShowErrorHeatmap(bool on) {
   if (heatmapAction_->isChecked() != on) heatmapAction_->setChecked(on);
   refreshHeatmap();
-  views_[1]->render();
+  views_[1]->requestRender();
 }
 
 double MainWindow::errorHeatmapScale() {

@@ -4,6 +4,9 @@
 
 #include <QLineF>
 #include <QMouseEvent>
+#include <QOffscreenSurface>
+#include <QOpenGLContext>
+#include <QOpenGLFunctions>
 #include <vtkActor.h>
 #include <vtkBillboardTextActor3D.h>
 #include <vtkCallbackCommand.h>
@@ -47,6 +50,10 @@ MeshView::MeshView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
   points_.fill(-1);
   setMouseTracking(true);  // moves without a button held, for the hover highlight
   auto window = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
+  if (qEnvironmentVariableIsSet("FACETRANSFER_MSAA"))
+    window->SetMultiSamples(std::max(0, qEnvironmentVariableIntValue("FACETRANSFER_MSAA")));
+  else if (softwareOpenGL())
+    window->SetMultiSamples(0);
   setRenderWindow(window);
   renderer_ = vtkSmartPointer<vtkRenderer>::New();
   renderer_->GradientBackgroundOn();
@@ -358,7 +365,33 @@ void MeshView::frameAll() {
 void MeshView::setTitle(const QString& title) { title_->SetInput(title.toUtf8().constData()); }
 
 void MeshView::render() {
+  renderPending_ = false;
   if (renderWindow()) renderWindow()->Render();
+}
+
+void MeshView::requestRender() {
+  if (renderPending_) return;
+  renderPending_ = true;
+  QTimer::singleShot(0, this, [this] {
+    if (renderPending_) render();
+  });
+}
+
+bool MeshView::softwareOpenGL() {
+  // Asked once, of a context of the app's default format, before any view
+  // creates its own.
+  static const bool software = [] {
+    QOffscreenSurface surface;
+    surface.create();
+    QOpenGLContext context;
+    if (!context.create() || !context.makeCurrent(&surface)) return false;
+    const auto* r = reinterpret_cast<const char*>(context.functions()->glGetString(GL_RENDERER));
+    const QString renderer = QString::fromLatin1(r ? r : "").toLower();
+    context.doneCurrent();
+    return renderer.contains(QLatin1String("llvmpipe")) || renderer.contains(QLatin1String("softpipe")) ||
+           renderer.contains(QLatin1String("swrast")) || renderer.contains(QLatin1String("software"));
+  }();
+  return software;
 }
 
 void MeshView::followCamera(const MeshView& other) {

@@ -58,7 +58,16 @@ public:
   void setPreset(Preset p);
   void frameAll();
   void setTitle(const QString& title);
+  /// Renders now.
   void render();
+  /// Renders once the event loop is next idle; any number of requests
+  /// before that cost one render.
+  void requestRender();
+  bool renderPending() const { return renderPending_; }
+  /// True when OpenGL is a software rasterizer (llvmpipe, softpipe, swrast).
+  /// The views then render without multisampling, which costs llvmpipe
+  /// about three times the render time; FACETRANSFER_MSAA=N overrides.
+  static bool softwareOpenGL();
 
   /// The vertex nearest to the surface point under widget pixel `pos`, -1 if none.
   int pickVertex(const QPoint& pos);
@@ -136,6 +145,7 @@ private:
   QString heatTitle_;
   QPoint pressPos_;
   bool pressed_ = false;
+  bool renderPending_ = false;
   int highlight_ = -1;
   bool hoverEnabled_ = false;
   int hovered_ = -1;

@@ -207,7 +207,7 @@ void Project::loadBase(const QString& path, const QString& shapesDir) {
   shapesDir_ = shapesDir.isEmpty() ? QString() : QFileInfo(shapesDir).absoluteFilePath();
   points_[0].fill(-1);
   setup_.reset();
-  transferred_.clear();
+  transferred_ = std::make_shared<std::vector<ft::Points>>();
   emit baseChanged();
   emit animationsChanged();
   emit landmarksChanged(Model::Base);
@@ -301,9 +301,12 @@ QStringList Project::importObjSequence(const QString& dir, double fps) {
   }
   const size_t before = base_->poses.size();
   base_ = std::move(b);
-  if (setup_ && transferred_.size() == before)
+  if (setup_ && transferred_->size() == before) {
+    auto poses = std::make_shared<std::vector<ft::Points>>(*transferred_);
     for (size_t k = before; k < base_->poses.size(); ++k)
-      transferred_.push_back(setup_->transferDisplacement(base_->poses[k].displacement));
+      poses->push_back(setup_->transferDisplacement(base_->poses[k].displacement));
+    transferred_ = std::move(poses);
+  }
   Animation a;
   a.name = uniqueAnimationName(QString::fromStdString(f.name));
   a.kind = QStringLiteral("obj_sequence");
@@ -328,7 +331,7 @@ void Project::loadTarget(const QString& path) {
   targetPath_ = QFileInfo(path).absoluteFilePath();
   points_[1].fill(-1);
   setup_.reset();
-  transferred_.clear();
+  transferred_ = std::make_shared<std::vector<ft::Points>>();
   // The truth was the old target's. Announced after targetChanged, so that
   // listeners already see the new mesh.
   const bool hadTruth = truth_ || !truthDir_.isEmpty();
@@ -404,7 +407,7 @@ void Project::setTimeline(const ft::Timeline& t) {
 
 void Project::setSetup(std::shared_ptr<const ft::TransferSetup> s, std::vector<ft::Points> poses) {
   setup_ = std::move(s);
-  transferred_ = std::move(poses);
+  transferred_ = std::make_shared<const std::vector<ft::Points>>(std::move(poses));
   emit setupChanged();
 }
 
@@ -434,7 +437,7 @@ void Project::clear() {
   settings_ = ft::Settings{};
   timeline_ = ft::Timeline{};
   setup_.reset();
-  transferred_.clear();
+  transferred_ = std::make_shared<std::vector<ft::Points>>();
   undo_.clear();
   emit baseChanged();
   emit animationsChanged();

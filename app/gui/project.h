@@ -124,7 +124,9 @@ public:
   void setTimeline(const ft::Timeline& t);
   const ft::TransferSetup* setup() const { return setup_.get(); }
   /// Target displacements of every base pose (empty until a setup exists).
-  const std::vector<ft::Points>& transferredPoses() const { return transferred_; }
+  const std::vector<ft::Points>& transferredPoses() const { return *transferred_; }
+  /// The same, shared: an export on a worker keeps them while the document moves on.
+  std::shared_ptr<const std::vector<ft::Points>> transferredShared() const { return transferred_; }
   void setSetup(std::shared_ptr<const ft::TransferSetup> s, std::vector<ft::Points> poses);
 
   QUndoStack* undoStack() { return &undo_; }
@@ -165,7 +167,7 @@ private:
   ft::Settings settings_;
   ft::Timeline timeline_;
   std::shared_ptr<const ft::TransferSetup> setup_;
-  std::vector<ft::Points> transferred_;
+  std::shared_ptr<const std::vector<ft::Points>> transferred_ = std::make_shared<std::vector<ft::Points>>();
   QUndoStack undo_;
   bool modified_ = false;
 };

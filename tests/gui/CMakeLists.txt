@@ -20,6 +20,14 @@ target_link_libraries(ft_gui_screenshot PRIVATE facetransfer_gui)
 target_compile_options(ft_gui_screenshot PRIVATE -Wall -Wextra)
 vtk_module_autoinit(TARGETS ft_gui_screenshot MODULES ${VTK_LIBRARIES})
 
+# Not a test: how long the UI thread blocks on a 50k-vertex target (README,
+# Desktop app). Run: xvfb-run -a -s "-screen 0 1600x1000x24" bin/ft_gui_responsiveness
+add_executable(ft_gui_responsiveness responsiveness.cpp)
+target_link_libraries(ft_gui_responsiveness PRIVATE facetransfer_gui nlohmann_json::nlohmann_json)
+target_compile_options(ft_gui_responsiveness PRIVATE -Wall -Wextra)
+target_compile_definitions(ft_gui_responsiveness PRIVATE FT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+vtk_module_autoinit(TARGETS ft_gui_responsiveness MODULES ${VTK_LIBRARIES})
+
 find_program(XVFB_RUN xvfb-run REQUIRED)
 add_test(NAME gui.app COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:ft_gui_tests>)
 set_tests_properties(gui.app PROPERTIES LABELS gui TIMEOUT 900)
