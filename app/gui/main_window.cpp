@@ -466,15 +466,17 @@ QWidget* MainWindow::buildTimelinePanel() {
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
-  file->addAction(tr("&New project"), this, [this] {
+  QAction* newProject = file->addAction(tr("&New project"), this, [this] {
     if (maybeSave()) project_.clear();
   }, QKeySequence::New);
+  newProject->setObjectName(QStringLiteral("newProjectAction"));
   file->addAction(tr("&Open project…"), this, [this] {
     if (!maybeSave()) return;
     const QString f = QFileDialog::getOpenFileName(this, tr("Open project"), QString(), tr(kProjectFilter));
     if (!f.isEmpty()) openProject(f);
   }, QKeySequence::Open);
   recentMenu_ = file->addMenu(tr("Open &recent"));
+  recentMenu_->setObjectName(QStringLiteral("recentMenu"));
   rebuildRecentMenu();
   file->addAction(tr("&Save project"), this, [this] {
     const QString f = saveDestination();

@@ -12,7 +12,10 @@ add_executable(ft_gui_tests gui_test.cpp gui_test_support.h)
 target_link_libraries(ft_gui_tests PRIVATE facetransfer_gui Qt5::Test nlohmann_json::nlohmann_json)
 target_compile_options(ft_gui_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(ft_gui_tests PRIVATE
-  FT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FT_GUI_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  FT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FT_GUI_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+  FT_CLI="$<TARGET_FILE:facetransfer>")
+# The export tests read their files back with the CLI's `info`.
+add_dependencies(ft_gui_tests facetransfer)
 vtk_module_autoinit(TARGETS ft_gui_tests MODULES ${VTK_LIBRARIES})
 
 add_executable(ft_gui_screenshot screenshot_driver.cpp)

@@ -29,6 +29,13 @@
 #include <QLabel>
 #include <QStatusBar>
 #include <QComboBox>
+#include <QFileDialog>
+#include <QLineEdit>
+#include <QMenu>
+#include <QMessageBox>
+#include <QProgressDialog>
+#include <QPushButton>
+#include <QSettings>
 #include <QDoubleSpinBox>
 #include <QListWidget>
 #include <QSignalSpy>
@@ -46,6 +53,8 @@
 #include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
+#include <functional>
+#include <memory>
 
 #include <cstdio>
 
@@ -71,6 +80,11 @@ private slots:
   void objSequenceAsOneClip();
   void gltfAnimationAsOneClip();
   void exportGlbAndObjSequence();
+  void exportDialogAsksBeforeOverwriting();
+  void exportDialogShowsProgressAndCancels();
+  void exportDialogFilesReadBackByCli();
+  void recentFilesMenu();
+  void unsavedChangesPrompt();
   void projectRoundTrip();
   void autosaveRecovery();
   void autosaveSurvivesKill9();
@@ -771,6 +785,308 @@ void GuiTest::exportGlbAndObjSequence() {
   const QString poses = tmp_.filePath("poses");
   QCOMPARE(exportPoseObjs(pr, poses), pr.base()->poses.size());
   QCOMPARE(size_t(QDir(poses).entryList({"*.obj"}, QDir::Files).size()), pr.base()->poses.size());
+}
+
+namespace {
+
+// Calls `handle` on the modal dialog of type T once one is up (polling every
+// 20 ms while the dialog's own event loop runs) until `handle` returns true
+// or `timeoutMs` pass. seen() says whether a T came up. The watch ends with
+// the object, so a handler never outlives the test that set it.
+class DialogWatch {
+public:
+  template <class T>
+  static std::unique_ptr<DialogWatch> on(std::function<bool(T*)> handle, int timeoutMs = 20000) {
+    std::unique_ptr<DialogWatch> w(new DialogWatch);
+    DialogWatch* self = w.get();
+    self->clock_.start();
+    self->timer_.setInterval(20);
+    QObject::connect(&self->timer_, &QTimer::timeout, [self, handle, timeoutMs] {
+      T* d = qobject_cast<T*>(QApplication::activeModalWidget());
+      if (d && d->isVisible()) {
+        self->seen_ = true;
+        if (handle(d)) self->timer_.stop();
+      }
+      if (self->clock_.elapsed() > timeoutMs) self->timer_.stop();
+    });
+    self->timer_.start();
+    return w;
+  }
+  bool seen() const { return seen_; }
+
+private:
+  DialogWatch() = default;
+  QTimer timer_;
+  QElapsedTimer clock_;
+  bool seen_ = false;
+};
+
+// Clicks `which` on the next message box that has it, and keeps its text.
+std::unique_ptr<DialogWatch> answerMessageBox(QMessageBox::StandardButton which, QString* text = nullptr) {
+  return DialogWatch::on<QMessageBox>([=](QMessageBox* box) {
+    QAbstractButton* b = box->button(which);
+    if (!b) return false;
+    if (text) *text = box->text();
+    b->click();
+    return true;
+  });
+}
+
+ExportDialog* exportDialog(Project* project, QWidget* parent, int kind, const QString& path) {
+  auto* d = new ExportDialog(project, parent);
+  d->setAttribute(Qt::WA_DeleteOnClose, false);
+  d->findChild<QComboBox*>(QStringLiteral("exportKind"))->setCurrentIndex(kind);
+  d->findChild<QLineEdit*>(QStringLiteral("exportPath"))->setText(path);
+  d->show();
+  return d;
+}
+
+void clickExport(ExportDialog* d) { d->findChild<QPushButton*>(QStringLiteral("exportButton"))->click(); }
+
+nlohmann::json cliInfo(const QString& path) {
+  QProcess p;
+  p.start(QStringLiteral(FT_CLI), {QStringLiteral("info"), QStringLiteral("--json"), path});
+  if (!p.waitForFinished(60000) || p.exitCode() != 0) return nlohmann::json();
+  return nlohmann::json::parse(p.readAllStandardOutput().toStdString(), nullptr, false);
+}
+
+QByteArray readAll(const QString& path) {
+  QFile f(path);
+  return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+}
+
+}  // namespace
+
+void GuiTest::exportDialogAsksBeforeOverwriting() {
+  const QString glb = tmp_.filePath("dialog.glb");
+  {
+    QFile f(glb);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("not a glb yet");
+  }
+  std::unique_ptr<ExportDialog> d(exportDialog(w_->project(), w_, 0, glb));
+  // No: the file stays as it was and the dialog stays open.
+  QString asked;
+  auto seen = answerMessageBox(QMessageBox::No, &asked);
+  clickExport(d.get());
+  QVERIFY2(seen->seen(), "no question before overwriting");
+  QVERIFY2(asked.contains(glb) && asked.contains(QStringLiteral("Overwrite")), qPrintable(asked));
+  QCOMPARE(readAll(glb), QByteArray("not a glb yet"));
+  QVERIFY(d->isVisible());
+  QCOMPARE(d->result(), int(QDialog::Rejected));
+  // Yes: it is replaced by the export, and the dialog closes as accepted.
+  seen = answerMessageBox(QMessageBox::Yes);
+  clickExport(d.get());
+  QVERIFY(seen->seen());
+  QCOMPARE(d->result(), int(QDialog::Accepted));
+  QVERIFY(!d->isVisible());
+  QCOMPARE(ft::readGltfBase(glb.toStdString()).poses.size(), w_->project()->base()->poses.size());
+  // A fresh path is written without a question.
+  const QString fresh = tmp_.filePath("dialog_fresh.glb");
+  d.reset(exportDialog(w_->project(), w_, 0, fresh));
+  seen = answerMessageBox(QMessageBox::No);
+  clickExport(d.get());
+  QVERIFY2(!seen->seen(), "asked although nothing was there");
+  QVERIFY(QFileInfo::exists(fresh));
+  QCOMPARE(d->result(), int(QDialog::Accepted));
+}
+
+void GuiTest::exportDialogShowsProgressAndCancels() {
+  // 601 frames take seconds: the progress dialog comes up, its bar moves,
+  // and Cancel stops the writing between frames.
+  const QString dir = tmp_.filePath("cancelled_seq");
+  std::unique_ptr<ExportDialog> d(exportDialog(w_->project(), w_, 1, dir));
+  d->findChild<QSpinBox*>(QStringLiteral("exportFirst"))->setValue(0);
+  d->findChild<QSpinBox*>(QStringLiteral("exportLast"))->setValue(600);
+  int valueAtCancel = -1, maximum = -1;
+  QString label;
+  auto progressSeen = DialogWatch::on<QProgressDialog>([&](QProgressDialog* p) {
+    if (p->value() <= 0) return false;  // wait for the first progress
+    valueAtCancel = p->value();
+    maximum = p->maximum();
+    label = p->labelText();
+    QPushButton* cancel = p->findChild<QPushButton*>();
+    if (!cancel) return false;
+    cancel->click();  // as the user does
+    return true;
+  });
+  auto errorSeen = answerMessageBox(QMessageBox::Ok);
+  QElapsedTimer clock;
+  clock.start();
+  clickExport(d.get());
+  QVERIFY2(progressSeen->seen(), "no progress dialog");
+  QVERIFY2(valueAtCancel > 0 && valueAtCancel < maximum,
+           qPrintable(QString("progress %1 of %2 at the cancel").arg(valueAtCancel).arg(maximum)));
+  QVERIFY2(label.contains(dir), qPrintable(label));
+  QVERIFY2(!errorSeen->seen(), "cancelling reported an error");
+  const int written = QDir(dir).entryList({"frame_*.obj"}, QDir::Files).size();
+  QVERIFY2(written > 0 && written < 601, qPrintable(QString::number(written)));
+  QVERIFY(!QFileInfo::exists(QDir(dir).filePath("frame.json")));  // the manifest comes last
+  QVERIFY(d->isVisible());  // still open, to try again
+  QCOMPARE(d->result(), int(QDialog::Rejected));
+  qInfo("cancelled after %d of 601 frames, %lld ms", written, clock.elapsed());
+}
+
+void GuiTest::exportDialogFilesReadBackByCli() {
+  // What the dialog writes, as the command line's `info` reads it.
+  const Project& pr = *w_->project();
+  const int frames = 31;
+  const auto track = ft::sampleTimeline(pr.timeline(), pr.poseNames());
+  auto run = [&](int kind, const QString& path) {
+    std::unique_ptr<ExportDialog> d(exportDialog(w_->project(), w_, kind, path));
+    d->findChild<QSpinBox*>(QStringLiteral("exportFirst"))->setValue(0);
+    d->findChild<QSpinBox*>(QStringLiteral("exportLast"))->setValue(frames - 1);
+    d->findChild<QDoubleSpinBox*>(QStringLiteral("exportFps"))->setValue(30);
+    clickExport(d.get());
+    return d->result() == QDialog::Accepted;
+  };
+  const QString glb = tmp_.filePath("cli/take.glb"), seq = tmp_.filePath("cli/seq"), pc2 = tmp_.filePath("cli/take.pc2"),
+                mdd = tmp_.filePath("cli/take.mdd"), poses = tmp_.filePath("cli/poses");
+  QDir().mkpath(tmp_.filePath("cli"));
+  QVERIFY(run(0, glb) && run(1, seq) && run(3, pc2) && run(4, mdd) && run(2, poses));
+
+  const nlohmann::json g = cliInfo(glb);
+  QVERIFY2(g.is_object(), "facetransfer info failed on the glb");
+  QCOMPARE(g["morph_targets"].get<size_t>(), pr.base()->poses.size());
+  QCOMPARE(g["vertices"].get<size_t>(), pr.target()->vertexCount());
+  QCOMPARE(g["animations"].size(), size_t(1));
+  QCOMPARE(g["animations"][0]["keys"].get<size_t>(), track.times.size());
+
+  const nlohmann::json o = cliInfo(seq);
+  QVERIFY2(o.is_object(), "facetransfer info failed on the OBJ sequence");
+  QCOMPARE(QString::fromStdString(o["kind"].get<std::string>()), QStringLiteral("obj-sequence"));
+  QCOMPARE(o["frames"].get<int>(), frames);
+  QCOMPARE(o["first_frame"].get<int>(), 0);
+  QCOMPARE(o["last_frame"].get<int>(), frames - 1);
+  QCOMPARE(o["vertices"].get<size_t>(), pr.target()->vertexCount());
+  QCOMPARE(o["manifest"]["fps"].get<double>(), 30.0);
+
+  for (const QString& cache : {pc2, mdd}) {
+    const nlohmann::json c = cliInfo(cache);
+    QVERIFY2(c.is_object(), qPrintable("facetransfer info failed on " + cache));
+    QCOMPARE(c["frames"].get<int>(), frames);
+    QCOMPARE(c["points"].get<size_t>(), pr.target()->vertexCount());
+  }
+  QVERIFY(std::abs(cliInfo(mdd)["fps"].get<double>() - 30) < 1e-3);
+
+  const QStringList objs = QDir(poses).entryList({"*.obj"}, QDir::Files);
+  QCOMPARE(size_t(objs.size()), size_t(pr.keyPoseStart()));
+  const nlohmann::json one = cliInfo(QDir(poses).filePath(objs.first()));
+  QCOMPARE(one["vertices"].get<size_t>(), pr.target()->vertexCount());
+}
+
+void GuiTest::recentFilesMenu() {
+  QSettings().remove(QStringLiteral("recent"));
+  MainWindow m;
+  m.setPromptsEnabled(false);
+  auto* recent = m.findChild<QMenu*>(QStringLiteral("recentMenu"));
+  QVERIFY(recent);
+  QVERIFY(!recent->isEnabled());  // nothing opened yet
+  QVERIFY(m.openProject(QStringLiteral(FT_SOURCE_DIR "/data/demo.ftproj")));
+  const QString a = tmp_.filePath("recent/a.ftproj"), b = tmp_.filePath("recent/b.ftproj");
+  QDir().mkpath(tmp_.filePath("recent"));
+  QVERIFY(m.saveProject(a));
+  QVERIFY(m.saveProject(b));
+  auto entries = [](QMenu* menu) {
+    QStringList names;
+    for (QAction* act : menu->actions()) names << act->text().section(QStringLiteral("   "), 0, 0);
+    return names;
+  };
+  QCOMPARE(entries(recent), (QStringList{"b.ftproj", "a.ftproj", "demo.ftproj"}));
+  QVERIFY(recent->isEnabled());
+  // Opening moves a file to the top; the list is shared with a new window.
+  QVERIFY(m.openProject(a));
+  QCOMPARE(entries(recent), (QStringList{"a.ftproj", "b.ftproj", "demo.ftproj"}));
+  MainWindow other;
+  other.setPromptsEnabled(false);
+  QCOMPARE(entries(other.findChild<QMenu*>(QStringLiteral("recentMenu"))), entries(recent));
+  // Choosing an entry opens it.
+  recent->actions().at(1)->trigger();
+  QCOMPARE(m.project()->projectFile(), QFileInfo(b).absoluteFilePath());
+  QCOMPARE(entries(recent).first(), QStringLiteral("b.ftproj"));
+  // At most eight, the oldest dropped first.
+  for (int k = 0; k < 8; ++k) QVERIFY(m.saveProject(tmp_.filePath(QStringLiteral("recent/n%1.ftproj").arg(k))));
+  QCOMPARE(recent->actions().size(), 8);
+  QCOMPARE(entries(recent).first(), QStringLiteral("n7.ftproj"));
+  QVERIFY(!entries(recent).contains(QStringLiteral("demo.ftproj")));
+  // An entry whose file is gone is reported by name; the project stays.
+  QVERIFY(QFile::remove(tmp_.filePath("recent/n6.ftproj")));
+  recent->actions().at(1)->trigger();
+  QVERIFY2(m.statusBar()->currentMessage().contains(QStringLiteral("n6.ftproj")), qPrintable(m.statusBar()->currentMessage()));
+  QCOMPARE(m.project()->projectFile(), QFileInfo(tmp_.filePath("recent/n7.ftproj")).absoluteFilePath());
+  QVERIFY(m.project()->base());
+  m.project()->setModified(false);
+}
+
+void GuiTest::unsavedChangesPrompt() {
+  // Prompts on, as for a user: closing (or File > New) with unsaved
+  // changes asks Save / Discard / Cancel, and each does what it says.
+  MainWindow m;
+  m.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&m));
+  QVERIFY(m.openProject(QStringLiteral(FT_SOURCE_DIR "/data/demo.ftproj")));
+  const QString file = tmp_.filePath("prompt/p.ftproj");
+  QDir().mkpath(tmp_.filePath("prompt"));
+  QVERIFY(m.saveProject(file));
+  const QByteArray saved = readAll(file);
+  const size_t clips = m.project()->timeline().clips.size();
+  const QString pose = QString::fromStdString(m.project()->poseNames()[0]);
+
+  // Cancel: nothing happens.
+  m.addClip(pose, 5.0, 6.0);
+  QVERIFY(m.project()->isModified());
+  QString asked;
+  auto seen = answerMessageBox(QMessageBox::Cancel, &asked);
+  QVERIFY(!m.close());
+  QVERIFY(seen->seen());
+  QVERIFY2(asked.contains(QStringLiteral("unsaved changes")), qPrintable(asked));
+  QVERIFY(m.isVisible());
+  QVERIFY(m.project()->isModified());
+  QCOMPARE(m.project()->timeline().clips.size(), clips + 1);
+  // The same question guards File > New; Cancel keeps the document.
+  seen = answerMessageBox(QMessageBox::Cancel);
+  m.findChild<QAction*>(QStringLiteral("newProjectAction"))->trigger();
+  QVERIFY(seen->seen());
+  QVERIFY(m.project()->base());
+  QCOMPARE(m.project()->projectFile(), QFileInfo(file).absoluteFilePath());
+
+  // Discard: the window closes and the file is as it was saved.
+  seen = answerMessageBox(QMessageBox::Discard);
+  QVERIFY(m.close());
+  QVERIFY(seen->seen());
+  QVERIFY(!m.isVisible());
+  QCOMPARE(readAll(file), saved);
+  QVERIFY(!QFileInfo::exists(m.autosavePath()));  // a clean exit leaves no autosave
+
+  // Save: the edit is written before the window closes.
+  m.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&m));
+  m.addClip(pose, 7.0, 8.0);
+  seen = answerMessageBox(QMessageBox::Save);
+  QVERIFY(m.close());
+  QVERIFY(seen->seen());
+  QVERIFY(!m.project()->isModified());
+  const nlohmann::json j = nlohmann::json::parse(readAll(file).toStdString());
+  QCOMPARE(j["timeline"]["clips"].size(), clips + 2);
+  QCOMPARE(j["timeline"]["clips"].back()["start"].get<double>(), 7.0);
+
+  // Save on an untitled project asks where; cancelling that keeps the window.
+  m.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&m));
+  m.project()->setProjectFile(QString());
+  m.addClip(pose, 9.0, 10.0);
+  seen = answerMessageBox(QMessageBox::Save);
+  auto where = DialogWatch::on<QFileDialog>([](QFileDialog* d) {
+    d->reject();
+    return true;
+  });
+  QVERIFY(!m.close());
+  QVERIFY(seen->seen());
+  QVERIFY2(where->seen(), "Save on an untitled project asked for no file name");
+  QVERIFY(m.isVisible());
+  QVERIFY(m.project()->isModified());
+  m.setPromptsEnabled(false);
+  m.project()->setModified(false);
 }
 
 void GuiTest::projectRoundTrip() {
