@@ -38,8 +38,11 @@
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSettings>
+#include <QSignalBlocker>
 #include <QSlider>
 #include <QSpinBox>
+#include <QTabWidget>
+#include <QToolButton>
 #include <QSplitter>
 #include <QStandardPaths>
 #include <QStatusBar>
@@ -86,7 +89,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(&project_, &Project::setupChanged, this, &MainWindow::onSetupChanged);
   connect(&project_, &Project::landmarksChanged, this, [this](Model m) {
     refreshGlyphs(m);
-    views_[int(m)]->render();
+    views_[int(m)]->requestRender();
   });
   connect(&project_, &Project::settingsChanged, this, &MainWindow::writeSettingsWidgets);
   connect(&project_, &Project::timelineChanged, this, [this] {
@@ -94,6 +97,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     if (preview_ == Preview::Time) updatePreview();
   });
   connect(&project_, &Project::modifiedChanged, this, &MainWindow::updateTitle);
+  connect(&project_, &Project::posesChanged, this, [this] {
+    rebuildPoseList();
+    updatePreview();
+  });
+  connect(&project_, &Project::animationsChanged, this, &MainWindow::rebuildAnimationList);
+  rebuildAnimationList();
   connect(&project_, &Project::groundTruthChanged, this, [this] {
     heatmapScale_ = -1;
     updatePreview();
@@ -101,6 +110,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   heatmapStatus_ = new QLabel;
   heatmapStatus_->setObjectName(QStringLiteral("heatmapStatus"));
   statusBar()->addPermanentWidget(heatmapStatus_);
+  hoverStatus_ = new QLabel;
+  hoverStatus_->setObjectName(QStringLiteral("hoverStatus"));
+  // A long match description must not widen the window: it is elided to this.
+  hoverStatus_->setMaximumWidth(560);
+  statusBar()->addPermanentWidget(hoverStatus_);
 
   // Autosave every 30 s while modified, and shortly after each edit.
   autosaveTimer_.setInterval(30000);
@@ -154,7 +168,13 @@ void MainWindow::buildPanels() {
       }
       landmarks_->place(v);
     });
+    connect(views_[i], &MeshView::landmarkDragged, this, [this, i](int point, int v) {
+      project_.undoStack()->push(
+          new SetPointCommand(&project_, Model(i), point, v, tr("Move %1").arg(pointName(point))));
+    });
   }
+  views_[1]->setHoverEnabled(true);
+  connect(views_[1], &MeshView::vertexHovered, this, &MainWindow::onTargetHovered);
   views_[0]->setTitle(tr("Base"));
   views_[1]->setTitle(tr("Target"));
 
@@ -275,7 +295,9 @@ QWidget* MainWindow::buildTimelinePanel() {
   auto* lay = new QVBoxLayout(panel);
   lay->setContentsMargins(4, 2, 4, 2);
   auto* bar = new QHBoxLayout;
-  auto* add = new QPushButton(tr("Add pose at cursor"));
+  // Short labels: this row sets the window's minimum width.
+  auto* add = new QPushButton(tr("Add pose"));
+  add->setToolTip(tr("Put the pose selected in the pose list on the timeline at the cursor"));
   auto* del = new QPushButton(tr("Delete clip"));
   auto* reset = new QPushButton(tr("Reset"));
   play_ = new QPushButton(tr("Play"));
@@ -283,8 +305,19 @@ QWidget* MainWindow::buildTimelinePanel() {
   loop_->setChecked(true);
   fps_ = spin(1, 240, 1, 0, 30);
   timeLabel_ = new QLabel;
-  timeLabel_->setMinimumWidth(130);
+  timeLabel_->setMinimumWidth(110);
+  // One menu entry per animation of the base (its glTF's own, imported Live
+  // Link takes and OBJ sequences); the chosen one goes in at the cursor.
+  auto* addAnimation = new QToolButton;
+  addAnimation->setObjectName(QStringLiteral("addAnimation"));
+  addAnimation->setText(tr("Add animation"));
+  addAnimation->setToolTip(tr("Put a whole base animation on the timeline at the cursor, as one clip"));
+  addAnimation->setPopupMode(QToolButton::InstantPopup);
+  addAnimation->setToolButtonStyle(Qt::ToolButtonTextOnly);
+  animationMenu_ = new QMenu(addAnimation);
+  addAnimation->setMenu(animationMenu_);
   bar->addWidget(add);
+  bar->addWidget(addAnimation);
   bar->addWidget(del);
   bar->addWidget(reset);
   bar->addSpacing(16);
@@ -305,7 +338,10 @@ QWidget* MainWindow::buildTimelinePanel() {
   scroll->setMinimumHeight(130);
   body->addWidget(scroll, 1);
 
-  auto* insp = new QGroupBox(tr("Clip"));
+  // The selected clip, and on a second tab the keys of an animation clip.
+  inspector_ = new QTabWidget;
+  inspector_->setObjectName(QStringLiteral("clipInspector"));
+  auto* insp = new QWidget;
   auto* form = new QFormLayout(insp);
   clipPose_ = new QLabel(tr("(none)"));
   clipStart_ = spin(0, 10000, 0.1, 3, 0);
@@ -321,9 +357,45 @@ QWidget* MainWindow::buildTimelinePanel() {
   form->addRow(tr("Weight"), clipWeight_);
   form->addRow(tr("Ease in (s)"), clipEaseIn_);
   form->addRow(tr("Ease out (s)"), clipEaseOut_);
-  insp->setMaximumWidth(230);
-  body->addWidget(insp);
+  inspector_->addTab(insp, tr("Clip"));
+
+  // The keys of the selected animation clip, one pose column at a time.
+  keysBox_ = new QWidget;
+  auto* kf = new QFormLayout(keysBox_);
+  keyPose_ = new QComboBox;
+  keyPose_->setObjectName(QStringLiteral("keyPose"));
+  keyIndex_ = new QSpinBox;
+  keyIndex_->setObjectName(QStringLiteral("keyIndex"));
+  keyIndex_->setRange(1, 1);
+  keyIndex_->setKeyboardTracking(false);
+  keyTime_ = new QLabel;
+  keyWeight_ = spin(-ft::kMaxClipWeight, ft::kMaxClipWeight, 0.05, 3, 0);
+  keyWeight_->setObjectName(QStringLiteral("keyWeight"));
+  expand_ = new QPushButton(tr("Expand per pose"));
+  expand_->setObjectName(QStringLiteral("expandClip"));
+  expand_->setToolTip(tr("One clip per pose the animation drives, each with its own keys"));
+  kf->addRow(tr("Pose"), keyPose_);
+  auto* keyRow = new QHBoxLayout;
+  keyRow->addWidget(keyIndex_);
+  keyRow->addWidget(keyTime_, 1);
+  kf->addRow(tr("Key"), keyRow);
+  kf->addRow(tr("Weight"), keyWeight_);
+  kf->addRow(expand_);
+  inspector_->addTab(keysBox_, tr("Keys"));
+  inspector_->setMaximumWidth(250);
+  body->addWidget(inspector_);
   lay->addLayout(body, 1);
+
+  connect(keyPose_, QOverload<int>::of(&QComboBox::currentIndexChanged), this, [this](int column) {
+    if (!updatingInspector_ && column >= 0) selectClipKey(column, keyIndex_->value() - 1);
+  });
+  connect(keyIndex_, QOverload<int>::of(&QSpinBox::valueChanged), this, [this](int key) {
+    if (!updatingInspector_) selectClipKey(keyPose_->currentIndex(), key - 1);
+  });
+  connect(keyWeight_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this](double w) {
+    if (!updatingInspector_) setClipKey(timeline_->selected(), keyPose_->currentIndex(), keyIndex_->value() - 1, w);
+  });
+  connect(expand_, &QPushButton::clicked, this, [this] { expandAnimationClip(timeline_->selected()); });
 
   connect(add, &QPushButton::clicked, this, [this] {
     if (pose_ < 0 || !project_.base()) {
@@ -358,15 +430,33 @@ QWidget* MainWindow::buildTimelinePanel() {
     timeLabel_->setText(tr("t = %1 s  (frame %2)").arg(t, 0, 'f', 2).arg(int(std::lround(t * project_.timeline().fps))));
     updatePreview();
   });
-  connect(timeline_, &TimelineWidget::selectionChanged, this, &MainWindow::updateInspector);
+  connect(timeline_, &TimelineWidget::selectionChanged, this, [this](int clip) {
+    updateInspector();
+    // An animation clip's keys are what one edits on it; a pose clip has none.
+    const auto& clips = project_.timeline().clips;
+    const bool animation = clip >= 0 && clip < int(clips.size()) && clips[size_t(clip)].isAnimation();
+    inspector_->setCurrentIndex(animation ? 1 : 0);
+  });
 
   auto edit = [this](QDoubleSpinBox* s, std::function<void(ft::Clip&, double)> f, QString text) {
     connect(s, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this, f, text](double v) {
       if (!updatingInspector_) editSelectedClip([&](ft::Clip& c) { f(c, v); }, text);
     });
   };
-  edit(clipStart_, [](ft::Clip& c, double v) { c.start = std::min(v, c.end - 0.01); }, tr("Clip start"));
-  edit(clipEnd_, [](ft::Clip& c, double v) { c.end = std::max(v, c.start + 0.01); }, tr("Clip end"));
+  edit(clipStart_, [](ft::Clip& c, double v) {
+    if (!c.isAnimation()) {
+      c.start = std::min(v, c.end - 0.01);
+      return;
+    }
+    // As dragging the front edge: a trim, the keys stay where they are.
+    const double s = std::clamp(v, std::max(0.0, c.start - c.offset), c.end - 0.01);
+    c.offset += s - c.start;
+    c.start = s;
+  }, tr("Clip start"));
+  edit(clipEnd_, [](ft::Clip& c, double v) {
+    c.end = std::max(v, c.start + 0.01);
+    if (c.isAnimation()) c.end = std::min(c.end, std::max(c.start + 0.01, c.timeOfKey(c.keys.duration())));
+  }, tr("Clip end"));
   edit(clipWeight_, [](ft::Clip& c, double v) { c.weight = v; }, tr("Clip weight"));
   edit(clipEaseIn_, [](ft::Clip& c, double v) { c.easeIn = v; }, tr("Clip ease in"));
   edit(clipEaseOut_, [](ft::Clip& c, double v) { c.easeOut = v; }, tr("Clip ease out"));
@@ -376,15 +466,17 @@ QWidget* MainWindow::buildTimelinePanel() {
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
-  file->addAction(tr("&New project"), this, [this] {
+  QAction* newProject = file->addAction(tr("&New project"), this, [this] {
     if (maybeSave()) project_.clear();
   }, QKeySequence::New);
+  newProject->setObjectName(QStringLiteral("newProjectAction"));
   file->addAction(tr("&Open project…"), this, [this] {
     if (!maybeSave()) return;
     const QString f = QFileDialog::getOpenFileName(this, tr("Open project"), QString(), tr(kProjectFilter));
     if (!f.isEmpty()) openProject(f);
   }, QKeySequence::Open);
   recentMenu_ = file->addMenu(tr("Open &recent"));
+  recentMenu_->setObjectName(QStringLiteral("recentMenu"));
   rebuildRecentMenu();
   file->addAction(tr("&Save project"), this, [this] {
     const QString f = saveDestination();
@@ -420,6 +512,17 @@ void MainWindow::buildMenus() {
   file->addAction(tr("Import target landmarks…"), this, [this] {
     const QString f = QFileDialog::getOpenFileName(this, tr("Target landmarks"), QString(), tr("Landmarks (*.json)"));
     if (!f.isEmpty()) importLandmarks(Model::Target, f);
+  });
+  file->addAction(tr("Import &Live Link take…"), this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, tr("Live Link Face take"), QString(),
+                                                   tr("Live Link Face CSV (*.csv);;All files (*)"));
+    if (!f.isEmpty()) importLiveLink(f);
+  });
+  file->addAction(tr("Import base OBJ se&quence…"), this, [this] {
+    const QString d = QFileDialog::getExistingDirectory(this, tr("Folder of OBJ frames of the base (<name>_<frame>.obj)"),
+                                                        project_.basePath().isEmpty() ? QString()
+                                                                                      : QFileInfo(project_.basePath()).path());
+    if (!d.isEmpty()) importObjSequence(d);
   });
   file->addAction(tr("Load ground &truth…"), this, [this] {
     const QString d = QFileDialog::getExistingDirectory(
@@ -501,7 +604,13 @@ void MainWindow::buildMenus() {
   pickAction_ = new QAction(tr("Pick landmarks"), this);
   pickAction_->setCheckable(true);
   pickAction_->setChecked(true);
-  pickAction_->setToolTip(tr("A click on the model places the current landmark"));
+  pickAction_->setToolTip(tr("A click on the model places the current landmark; a placed one can be dragged"));
+  connect(pickAction_, &QAction::toggled, this, [this](bool on) {
+    views_[0]->setLandmarkDragEnabled(on);
+    views_[1]->setLandmarkDragEnabled(on);
+  });
+  views_[0]->setLandmarkDragEnabled(true);
+  views_[1]->setLandmarkDragEnabled(true);
   auto* playAction = new QAction(tr("Play/Pause"), this);
   playAction->setShortcut(QKeySequence(Qt::Key_Space));
   connect(playAction, &QAction::triggered, this, [this] { setPlaying(!isPlaying()); });
@@ -649,6 +758,33 @@ bool MainWindow::importLandmarks(Model m, const QString& file) {
   return true;
 }
 
+bool MainWindow::importLiveLink(const QString& csv) {
+  QStringList notes;
+  try {
+    notes = project_.importLiveLink(csv);
+  } catch (const std::exception& e) {
+    showError(tr("Cannot import the Live Link take"), QString::fromStdString(e.what()));
+    return false;
+  }
+  statusBar()->showMessage(tr("%1: %2").arg(QFileInfo(csv).fileName(), notes.join(QStringLiteral("; "))), 8000);
+  return true;
+}
+
+bool MainWindow::importObjSequence(const QString& dir) {
+  QApplication::setOverrideCursor(Qt::WaitCursor);
+  QStringList notes;
+  try {
+    notes = project_.importObjSequence(dir);
+  } catch (const std::exception& e) {
+    QApplication::restoreOverrideCursor();
+    showError(tr("Cannot import the OBJ sequence"), QString::fromStdString(e.what()));
+    return false;
+  }
+  QApplication::restoreOverrideCursor();
+  statusBar()->showMessage(tr("%1: %2").arg(QFileInfo(dir).fileName(), notes.join(QStringLiteral("; "))), 8000);
+  return true;
+}
+
 bool MainWindow::loadGroundTruth(const QString& dir) {
   QApplication::setOverrideCursor(Qt::WaitCursor);
   try {
@@ -715,18 +851,44 @@ bool MainWindow::saveProject(const QString& file) {
 
 // === Model changes
 
-void MainWindow::onBaseChanged() {
+void MainWindow::rebuildPoseList() {
   const ft::BaseModel* b = project_.base();
   baseDisplacements_.clear();
+  const QSignalBlocker block(poses_);
   poses_->clear();
-  pose_ = -1;
-  preview_ = Preview::Neutral;
   if (b) {
-    for (const auto& p : b->poses) {
-      baseDisplacements_.push_back(p.displacement);
-      poses_->addItem(QString::fromStdString(p.name));
+    for (size_t k = 0; k < b->poses.size(); ++k) {
+      baseDisplacements_.push_back(b->poses[k].displacement);
+      // Frames of imported OBJ sequences are an animation's keys, not poses to pick.
+      if (int(k) < project_.keyPoseStart()) poses_->addItem(QString::fromStdString(b->poses[k].name));
     }
   }
+  poses_->setCurrentRow(pose_ < poses_->count() ? pose_ : -1);
+}
+
+void MainWindow::rebuildAnimationList() {
+  animationMenu_->clear();
+  const auto& anims = project_.animations();
+  for (size_t i = 0; i < anims.size(); ++i) {
+    const auto& a = anims[i];
+    animationMenu_->addAction(tr("%1   (%2 keys of %3 poses, %4 s)")
+                                  .arg(a.name)
+                                  .arg(a.keys.times.size())
+                                  .arg(a.keys.poses.size())
+                                  .arg(a.keys.duration(), 0, 'f', 2),
+                              this, [this, i] { addAnimationClip(int(i), timeline_->time()); });
+  }
+  if (anims.empty()) {
+    QAction* none = animationMenu_->addAction(tr("(none: open a glTF base with an animation, or use File > Import)"));
+    none->setEnabled(false);
+  }
+}
+
+void MainWindow::onBaseChanged() {
+  const ft::BaseModel* b = project_.base();
+  pose_ = -1;
+  preview_ = Preview::Neutral;
+  rebuildPoseList();
   views_[0]->setMesh(b ? &b->neutral : nullptr);
   views_[0]->setTitle(b ? tr("Base: %1  (%2 vertices, %3 poses)")
                               .arg(QFileInfo(project_.basePath()).fileName())
@@ -752,12 +914,55 @@ void MainWindow::onTargetChanged() {
 
 void MainWindow::onSetupChanged() {
   heatmapScale_ = -1;
+  // The old match (or none) must not stay on screen.
+  onTargetHovered(views_[1]->hoveredVertex());
   refreshRegions();
   updatePreview();
 }
 
 void MainWindow::refreshGlyphs(Model m) {
   views_[int(m)]->setPoints(project_.points(m), landmarks_ && landmarks_->model() == m ? landmarks_->current() : -1);
+}
+
+int MainWindow::matchedBaseVertex(int targetVertex) const {
+  const ft::TransferSetup* s = project_.setup();
+  if (!s || targetVertex < 0 || size_t(targetVertex) >= s->correspondence().size()) return -1;
+  // METHOD.md §4.2: a target vertex matches a point on a base triangle.
+  const auto& tri = s->correspondence().vertex[size_t(targetVertex)];
+  const auto& w = s->correspondence().weight[size_t(targetVertex)];
+  const int k = int(std::max_element(w.begin(), w.end()) - w.begin());
+  return tri[size_t(k)];
+}
+
+void MainWindow::onTargetHovered(int v) {
+  hoverTarget_ = v;
+  const int b = matchedBaseVertex(v);
+  const bool baseChanged = views_[0]->highlight() != b, targetChanged = views_[1]->highlight() != v;
+  views_[0]->setHighlight(b);
+  views_[1]->setHighlight(v);
+  const ft::TransferSetup* s = project_.setup();
+  if (v < 0) {
+    hoverStatus_->clear();
+  } else if (!s) {
+    hoverStatus_->setText(tr("Target vertex %1 (Apply the setup to see its base match)").arg(v));
+  } else if (b < 0) {
+    hoverStatus_->setText(tr("Target vertex %1 (the cluster method matches no vertices)").arg(v));
+  } else {
+    const auto& w = s->correspondence().weight[size_t(v)];
+    const int label = size_t(v) < s->targetRegions().label.size() ? s->targetRegions().label[size_t(v)] : -1;
+    const QString region = label >= 0 && label < ft::kLandmarkCount
+                               ? tr(", region %1").arg(QString::fromLatin1(ft::kLandmarkNames[label]))
+                               : QString();
+    const QString text = tr("Target vertex %1 → base vertex %2 (weight %3%4)")
+                             .arg(v)
+                             .arg(b)
+                             .arg(*std::max_element(w.begin(), w.end()), 0, 'f', 2)
+                             .arg(region);
+    hoverStatus_->setText(hoverStatus_->fontMetrics().elidedText(text, Qt::ElideRight, hoverStatus_->maximumWidth()));
+  }
+  // Only the views whose marker moved are drawn again.
+  if (baseChanged) views_[0]->requestRender();
+  if (targetChanged) views_[1]->requestRender();
 }
 
 void MainWindow::refreshRegions() {
@@ -787,13 +992,15 @@ void MainWindow::syncCamera(int from) {
   if (!views_[from]->hasMesh() || !views_[to]->hasMesh()) return;
   syncing_ = true;
   views_[to]->followCamera(*views_[from]);
-  views_[to]->render();
+  views_[to]->requestRender();
   syncing_ = false;
 }
 
 void MainWindow::renderBoth() {
-  views_[0]->render();
-  views_[1]->render();
+  // Deferred: the several changes of one user action (a new setup recolours
+  // and re-poses both views) cost one render per view, not one each.
+  views_[0]->requestRender();
+  views_[1]->requestRender();
 }
 
 QImage MainWindow::renderViews() {
@@ -850,7 +1057,7 @@ void MainWindow::updatePreview() {
 void MainWindow::setShowErrorHeatmap(bool on) {
   if (heatmapAction_->isChecked() != on) heatmapAction_->setChecked(on);
   refreshHeatmap();
-  views_[1]->render();
+  views_[1]->requestRender();
 }
 
 double MainWindow::errorHeatmapScale() {
@@ -1057,6 +1264,110 @@ void MainWindow::addClip(const QString& pose, double start, double end) {
   timeline_->setSelected(int(t.clips.size()) - 1);
 }
 
+void MainWindow::addAnimationClip(int animation, double start) {
+  const auto& anims = project_.animations();
+  if (animation < 0 || animation >= int(anims.size())) return;
+  const auto& a = anims[size_t(animation)];
+  ft::Timeline t = project_.timeline();
+  t.clips.push_back(ft::animationClip(a.name.toStdString(), a.keys, std::max(0.0, start)));
+  project_.undoStack()->push(new TimelineCommand(&project_, project_.timeline(), t, tr("Add animation %1").arg(a.name)));
+  timeline_->setSelected(int(t.clips.size()) - 1);
+}
+
+bool MainWindow::setClipKey(int clip, int column, int key, double weight) {
+  const auto& clips = project_.timeline().clips;
+  if (clip < 0 || clip >= int(clips.size()) || !clips[size_t(clip)].isAnimation()) return false;
+  const ft::ClipKeys& k = clips[size_t(clip)].keys;
+  if (column < 0 || column >= int(k.poses.size()) || key < 0 || key >= int(k.times.size())) return false;
+  if (!(std::abs(weight) <= ft::kMaxClipWeight)) return false;
+  if (k.weights[size_t(key)][size_t(column)] == weight) return true;
+  ft::Timeline t = project_.timeline();
+  t.clips[size_t(clip)].keys.weights[size_t(key)][size_t(column)] = weight;
+  project_.undoStack()->push(new TimelineCommand(
+      &project_, project_.timeline(), t,
+      tr("Key %1 of %2").arg(key + 1).arg(QString::fromStdString(k.poses[size_t(column)]))));
+  return true;
+}
+
+bool MainWindow::expandAnimationClip(int clip) {
+  const auto& clips = project_.timeline().clips;
+  if (clip < 0 || clip >= int(clips.size()) || !clips[size_t(clip)].isAnimation()) return false;
+  const ft::Clip& c = clips[size_t(clip)];
+  if (c.keys.poses.size() < 2) return false;
+  std::vector<ft::Clip> parts;
+  for (size_t col = 0; col < c.keys.poses.size(); ++col) {
+    ft::Clip part = c;
+    part.pose = c.pose + ": " + c.keys.poses[col];
+    part.keys.poses = {c.keys.poses[col]};
+    part.keys.weights.clear();
+    bool moves = false;
+    for (const auto& row : c.keys.weights) {
+      part.keys.weights.push_back({row[col]});
+      moves = moves || row[col] != 0;
+    }
+    // A pose the animation never moves would only be an empty lane.
+    if (moves) parts.push_back(std::move(part));
+  }
+  if (parts.empty()) return false;
+  ft::Timeline t = project_.timeline();
+  t.clips.erase(t.clips.begin() + clip);
+  t.clips.insert(t.clips.begin() + clip, parts.begin(), parts.end());
+  project_.undoStack()->push(new TimelineCommand(&project_, project_.timeline(), t,
+                                                 tr("Expand %1 per pose").arg(QString::fromStdString(c.pose))));
+  timeline_->setSelected(clip);
+  updateInspector();
+  return true;
+}
+
+void MainWindow::selectClipKey(int column, int key) {
+  const int s = timeline_->selected();
+  const auto& clips = project_.timeline().clips;
+  if (s < 0 || s >= int(clips.size()) || !clips[size_t(s)].isAnimation()) return;
+  const ft::Clip& c = clips[size_t(s)];
+  column = std::clamp(column, 0, int(c.keys.poses.size()) - 1);
+  key = std::clamp(key, 0, int(c.keys.times.size()) - 1);
+  timeline_->setSelectedKey(column, key);
+  updateKeyEditor();
+  // Show the key: the cursor goes to it when the clip plays it.
+  const double t = c.timeOfKey(c.keys.times[size_t(key)]);
+  if (t >= c.start - 1e-9 && t <= c.end + 1e-9) setTime(t);
+}
+
+void MainWindow::updateKeyEditor() {
+  const bool was = updatingInspector_;
+  updatingInspector_ = true;
+  const int s = timeline_->selected();
+  const auto& clips = project_.timeline().clips;
+  const bool on = s >= 0 && s < int(clips.size()) && clips[size_t(s)].isAnimation();
+  keysBox_->setEnabled(on);
+  inspector_->setTabEnabled(1, on);
+  if (on) {
+    const ft::Clip& c = clips[size_t(s)];
+    QStringList columns;
+    for (const auto& p : c.keys.poses) columns << QString::fromStdString(p);
+    QStringList shown;
+    for (int i = 0; i < keyPose_->count(); ++i) shown << keyPose_->itemText(i);
+    if (shown != columns) {
+      keyPose_->clear();
+      keyPose_->addItems(columns);
+    }
+    const int column = std::clamp(timeline_->selectedKeyColumn(), 0, int(columns.size()) - 1);
+    const int key = std::clamp(timeline_->selectedKey(), 0, int(c.keys.times.size()) - 1);
+    timeline_->setSelectedKey(column, key);
+    keyPose_->setCurrentIndex(column);
+    keyIndex_->setRange(1, int(c.keys.times.size()));
+    keyIndex_->setValue(key + 1);
+    keyTime_->setText(tr("of %1, at %2 s").arg(c.keys.times.size()).arg(c.timeOfKey(c.keys.times[size_t(key)]), 0, 'f', 3));
+    keyWeight_->setValue(c.keys.weights[size_t(key)][size_t(column)]);
+    expand_->setEnabled(c.keys.poses.size() > 1);
+  } else {
+    timeline_->setSelectedKey(-1, -1);
+    keyPose_->clear();
+    keyTime_->clear();
+  }
+  updatingInspector_ = was;
+}
+
 void MainWindow::editSelectedClip(const std::function<void(ft::Clip&)>& edit, const QString& text) {
   const int s = timeline_->selected();
   if (s < 0 || s >= int(project_.timeline().clips.size())) return;
@@ -1073,7 +1384,8 @@ void MainWindow::updateInspector() {
   for (QDoubleSpinBox* w : {clipStart_, clipEnd_, clipWeight_, clipEaseIn_, clipEaseOut_}) w->setEnabled(on);
   if (on) {
     const ft::Clip& c = clips[size_t(s)];
-    clipPose_->setText(QString::fromStdString(c.pose));
+    clipPose_->setText(c.isAnimation() ? tr("%1 (animation)").arg(QString::fromStdString(c.pose))
+                                       : QString::fromStdString(c.pose));
     clipStart_->setValue(c.start);
     clipEnd_->setValue(c.end);
     clipWeight_->setValue(c.weight);
@@ -1083,6 +1395,7 @@ void MainWindow::updateInspector() {
     clipPose_->setText(tr("(none)"));
   }
   if (fps_->value() != project_.timeline().fps) fps_->setValue(project_.timeline().fps);
+  updateKeyEditor();
   updatingInspector_ = false;
 }
 
