@@ -124,6 +124,7 @@ PieceSplit splitPieces(const Points& positions, const std::vector<std::array<int
   }
   PieceSplit s;
   s.piece.assign(n, -1);
+  s.representative = rep;
   std::vector<int> idOfRoot(n, -1);
   for (size_t v = 0; v < n; ++v) {
     const auto r = static_cast<size_t>(rep[v]);

@@ -29,6 +29,7 @@ struct PieceSplit {
   std::vector<int> piece;      ///< per vertex; -1 for a vertex on no triangle
   std::vector<char> face;      ///< per piece: holds a key point
   std::vector<char> closed;    ///< per piece: no boundary edge
+  std::vector<int> representative;  ///< per vertex: the copy it was welded to (itself unwelded)
   int count = 0;
   bool onFace(size_t v) const { return piece[v] >= 0 && face[static_cast<size_t>(piece[v])]; }
   size_t faceVertexCount() const;

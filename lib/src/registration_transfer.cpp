@@ -10,6 +10,11 @@
 
 namespace ft {
 
+namespace {
+// Key points are the 14 landmarks, then the forehead and chin scale points.
+constexpr size_t kForehead = 14, kChin = 15;
+}  // namespace
+
 void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangulation& tt,
                                          const Points& targetPositions, const ProgressFn& pf) {
   report(pf, "base regions", 0.0);
@@ -31,7 +36,7 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   // with landmarks 3 mm off at most 0.166 instead of 0.187 (seeds 1, 4, 5).
   auto nearOpenings = [&](std::vector<signed char> sides, const Points& x, const std::vector<int>& keys,
                           const std::vector<std::array<int, 3>>& tris) {
-    const double reach = 0.02 * (x[static_cast<size_t>(keys[14])] - x[static_cast<size_t>(keys[15])]).norm();
+    const double reach = 0.02 * (x[static_cast<size_t>(keys[kForehead])] - x[static_cast<size_t>(keys[kChin])]).norm();
     const std::vector<char> boundary = boundaryVertices(x.size(), tris);
     Points pts;
     std::vector<int> ids;
@@ -78,17 +83,18 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
       break;
   }
   eyelidFactor_.assign(targetCount_, 1.0);
-  carryPieces(basePieces, targetPieces, bt, tt, targetPositions);
+  carryPieces(basePieces, targetPieces, bt, tt, targetFace, targetPositions);
 
   mapFromCorrespondence();
 }
 
 void TransferSetup::carryPieces(const PieceSplit& basePieces, const PieceSplit& targetPieces, const Triangulation& bt,
-                                const Triangulation& tt, const Points& targetPositions) {
+                                const Triangulation& tt, const std::vector<std::array<int, 3>>& targetFace,
+                                const Points& targetPositions) {
   const size_t m = targetCount_;
   if (targetPieces.faceVertexCount() == m && basePieces.faceVertexCount() == baseCount_) return;
-  const double scale = (targetCommon_[static_cast<size_t>(targetKeyPoints_[14])] -
-                        targetCommon_[static_cast<size_t>(targetKeyPoints_[15])]).norm();
+  const double scale = (targetCommon_[static_cast<size_t>(targetKeyPoints_[kForehead])] -
+                        targetCommon_[static_cast<size_t>(targetKeyPoints_[kChin])]).norm();
   // Covered: on the face and under the fitted base. Lashes glued to a lid and
   // a mouth socket the base lacks are on the face but not covered.
   std::vector<char> covered(m, 0);
@@ -105,8 +111,8 @@ void TransferSetup::carryPieces(const PieceSplit& basePieces, const PieceSplit& 
   // covered vertex nearest along the surface, its root. (The face's own
   // uncovered parts keep their closest base point, which measures better.)
   const PieceSplit ownPieces = splitPieces(targetCommon_, tt.tris, targetKeyPoints_, false);
-  const std::vector<int> rep = coincidentRepresentatives(targetCommon_);
-  const std::vector<int> anchor = nearestCoveredAlongSurface(targetCommon_, faceTriangles(targetPieces, tt.tris), rep, covered);
+  const std::vector<int> anchor =
+      nearestCoveredAlongSurface(targetCommon_, targetFace, targetPieces.representative, covered);
   std::vector<double> share(m, 0.0);
   size_t attached = 0;
   for (size_t v = 0; v < m; ++v)
@@ -147,11 +153,11 @@ void TransferSetup::carryPieces(const PieceSplit& basePieces, const PieceSplit& 
     if (targetPieces.piece[v] >= 0 && !targetPieces.onFace(v) && !carried[v]) share[v] = 1;
 
   // The rest moves with the skull or the jaw, in the target's own units.
-  const auto at = [&](int k) { return targetPositions[static_cast<size_t>(targetKeyPoints_[static_cast<size_t>(k)])]; };
-  const Vec3 forehead = at(14), chin = at(15);
+  const auto at = [&](size_t k) { return targetPositions[static_cast<size_t>(targetKeyPoints_[k])]; };
+  const Vec3 forehead = at(kForehead), chin = at(kChin);
   const double ownScale = (forehead - chin).norm();
   auto rig = std::make_shared<RigidFollow>(targetPositions, (forehead - chin) / ownScale,
-                                           0.5 * (at(lm::UpperLip) + at(lm::LowerLip)), chin, ownScale, covered,
+                                           0.5 * (at(size_t{lm::UpperLip}) + at(size_t{lm::LowerLip})), chin, ownScale, covered,
                                            targetPieces, share);
   rigidShare_ = std::move(share);
   const size_t extraPieces = static_cast<size_t>(

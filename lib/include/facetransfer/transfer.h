@@ -101,7 +101,8 @@ private:
                             const ProgressFn& pf);
   /// Target vertices off the face the base covers (issue 6, pieces.h).
   void carryPieces(const PieceSplit& basePieces, const PieceSplit& targetPieces, const Triangulation& bt,
-                   const Triangulation& tt, const Points& targetPositions);
+                   const Triangulation& tt, const std::vector<std::array<int, 3>>& targetFace,
+                   const Points& targetPositions);
   void applySmoothing(const Triangulation& tt);
   /// map_ from correspondence_, each row scaled by eyelidFactor_.
   void mapFromCorrespondence();
