@@ -174,10 +174,7 @@ TEST(Registration, ResultDoesNotDependOnTheTargetsVertexOrder) {
   const SlitPair p;
   const auto perm = test::permutation(p.target.vertexCount(), 11);
   const Mesh shuffled = test::permuted(p.target, perm);
-  Landmarks sl = p.tl;
-  for (int& v : sl.vertex) v = perm[static_cast<size_t>(v)];
-  sl.forehead = perm[static_cast<size_t>(sl.forehead)];
-  sl.chin = perm[static_cast<size_t>(sl.chin)];
+  const Landmarks sl = test::permuted(p.tl, perm);
   Points d(p.base.vertexCount());
   for (size_t v = 0; v < d.size(); ++v) d[v] = Vec3(0, 0.03 * p.base.positions[v].x(), 0);
   const Points a = TransferSetup(p.base, p.bl, p.target, p.tl, registration()).transferDisplacement(d);
@@ -214,10 +211,7 @@ TEST(Registration, AffineFitOnASpreadSampleOfTheTargetStillRecoversTheCorrespond
 
   const auto perm = test::permutation(p.target.vertexCount(), 5);
   const Mesh shuffled = test::permuted(p.target, perm);
-  Landmarks sl = p.tl;
-  for (int& v : sl.vertex) v = perm[static_cast<size_t>(v)];
-  sl.forehead = perm[static_cast<size_t>(sl.forehead)];
-  sl.chin = perm[static_cast<size_t>(sl.chin)];
+  const Landmarks sl = test::permuted(p.tl, perm);
   Points d(p.base.vertexCount());
   for (size_t v = 0; v < d.size(); ++v) d[v] = Vec3(0, 0.03 * p.base.positions[v].x(), 0);
   const Points a = sampled.transferDisplacement(d);

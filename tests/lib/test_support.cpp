@@ -109,4 +109,12 @@ Mesh permuted(const Mesh& m, const std::vector<int>& perm) {
   return out;
 }
 
+Landmarks permuted(const Landmarks& l, const std::vector<int>& perm) {
+  Landmarks out = l;
+  for (int& v : out.vertex) v = perm[static_cast<size_t>(v)];
+  out.forehead = perm[static_cast<size_t>(l.forehead)];
+  out.chin = perm[static_cast<size_t>(l.chin)];
+  return out;
+}
+
 }  // namespace ft::test

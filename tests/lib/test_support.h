@@ -60,5 +60,7 @@ std::vector<int> permutation(size_t n, unsigned seed);
 
 /// The mesh with vertex i moved to position perm[i] (faces remapped).
 Mesh permuted(const Mesh& m, const std::vector<int>& perm);
+/// The same landmarks on that permuted mesh.
+Landmarks permuted(const Landmarks& l, const std::vector<int>& perm);
 
 }  // namespace ft::test

@@ -59,10 +59,7 @@ TEST(Transfer, PermutedTargetGivesThePermutedResult) {
   const Mesh target0 = test::slitFace(23, 29, &tl);  // another resolution
   const auto perm = test::permutation(target0.vertexCount(), 7);
   const Mesh target1 = test::permuted(target0, perm);
-  Landmarks tl1 = tl;
-  for (auto& v : tl1.vertex) v = perm[v];
-  tl1.forehead = perm[tl.forehead];
-  tl1.chin = perm[tl.chin];
+  const Landmarks tl1 = test::permuted(tl, perm);
   const Points d = expression(base, bl);
   const Points a = TransferSetup(base, bl, target0, tl, test::vertexMethod()).transferDisplacement(d);
   const Points b = TransferSetup(base, bl, target1, tl1, test::vertexMethod()).transferDisplacement(d);
