@@ -21,8 +21,6 @@
 #include <Eigen/CholmodSupport>
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <tuple>
 
 namespace ft {
 
@@ -84,46 +82,22 @@ SpMat bendingMatrix(size_t n, const std::vector<std::array<int, 3>>& tris) {
   return K + 0.0 * I;
 }
 
-// Spreads the low 21 bits of x to every third bit (Morton code).
-uint64_t spreadBits(uint64_t x) {
-  x &= 0x1fffff;
-  x = (x | x << 32) & 0x1f00000000ffffULL;
-  x = (x | x << 16) & 0x1f0000ff0000ffULL;
-  x = (x | x << 8) & 0x100f00f00f00f00fULL;
-  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-  x = (x | x << 2) & 0x1249249249249249ULL;
-  return x;
-}
-
 // Up to `count` of the vertices with use[j], evenly spread: every k-th along
-// a Morton curve through their positions, which visits the surface patch by
-// patch, so the sample keeps the mesh's own vertex density. It depends on
-// the positions only, not on the vertex order. All of them (in index order)
-// when there are no more than `count`.
-std::vector<size_t> spreadSample(const Points& x, const std::vector<char>& use, size_t count) {
+// a Z-curve through their positions (`order`, spatialOrder), which visits the
+// surface patch by patch, so the sample keeps the mesh's own vertex density.
+// It depends on the positions only, not on the vertex order. All of them
+// (in index order) when there are no more than `count`.
+std::vector<size_t> spreadSample(const std::vector<size_t>& order, const std::vector<char>& use, size_t count) {
   std::vector<size_t> all;
-  for (size_t j = 0; j < x.size(); ++j)
+  for (size_t j : order)
     if (use[j]) all.push_back(j);
-  if (all.size() <= count) return all;
-  Eigen::AlignedBox3d box;
-  for (size_t j : all) box.extend(x[j]);
-  const Vec3 scale = ((1 << 21) - 1) * box.sizes().cwiseMax(1e-300).cwiseInverse();
-  std::vector<std::pair<uint64_t, size_t>> key;
-  key.reserve(all.size());
-  for (size_t j : all) {
-    const Vec3 q = (x[j] - box.min()).cwiseProduct(scale);
-    key.emplace_back(spreadBits(static_cast<uint64_t>(q.x())) | spreadBits(static_cast<uint64_t>(q.y())) << 1 |
-                         spreadBits(static_cast<uint64_t>(q.z())) << 2,
-                     j);
+  std::vector<size_t> out;
+  if (all.size() <= count) {
+    out = std::move(all);
+  } else {
+    out.resize(count);
+    for (size_t i = 0; i < count; ++i) out[i] = all[i * all.size() / count];
   }
-  // Ties (two vertices in one Morton cell) by position, not by index.
-  std::sort(key.begin(), key.end(), [&](const auto& a, const auto& b) {
-    if (a.first != b.first) return a.first < b.first;
-    const Vec3 &p = x[a.second], &q = x[b.second];
-    return std::make_tuple(p.x(), p.y(), p.z(), a.second) < std::make_tuple(q.x(), q.y(), q.z(), b.second);
-  });
-  std::vector<size_t> out(count);
-  for (size_t i = 0; i < count; ++i) out[i] = key[i * key.size() / count].second;
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -178,7 +152,18 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   const double cosMax = std::cos(prm.maxNormalAngleDeg * M_PI / 180.0);
   // The affine fit's target-to-base term: a spread sample of the target
   // stands in for all of it, each sample weighing for the vertices it skips.
-  const std::vector<size_t> targetSample = spreadSample(T, targetOnSurface, std::max<size_t>(prm.affineTargetSamples, 1));
+  // Queries run in spatial order: consecutive ones then read the same part
+  // of the index from cache (SurfaceIndex keeps its data in that order too).
+  const std::vector<size_t> baseOrder = spatialOrder(B), targetOrder = spatialOrder(T);
+  const std::vector<size_t> targetSample =
+      spreadSample(targetOrder, targetOnSurface, std::max<size_t>(prm.affineTargetSamples, 1));
+  std::vector<size_t> sampleOrder;
+  {
+    std::vector<char> inSample(m, 0);
+    for (size_t j : targetSample) inSample[j] = 1;
+    for (size_t j : targetOrder)
+      if (inSample[j]) sampleOrder.push_back(j);
+  }
   const double targetWeight =
       prm.targetTermWeight * static_cast<double>(n) / static_cast<double>(std::max<size_t>(targetSample.size(), 1));
   // Only base vertices on the given triangles take part (a base's teeth or
@@ -195,10 +180,13 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   auto findMatches = [&](bool targetSide) {
     if (targetSide) baseIndex.build(X);
     const Points xNormals = vertexNormals(X, btris);
-    parallelFor(n, [&](size_t i) { bh[i] = targetIndex.closest(X[i], bSide[i], &xNormals[i], cosMax); }, 512);
+    parallelFor(n, [&](size_t k) {
+      const size_t i = baseOrder[k];
+      bh[i] = targetIndex.closest(X[i], bSide[i], &xNormals[i], cosMax);
+    }, 512);
     if (targetSide)
-      parallelFor(targetSample.size(), [&](size_t s) {
-        const size_t j = targetSample[s];
+      parallelFor(sampleOrder.size(), [&](size_t s) {
+        const size_t j = sampleOrder[s];
         th[j] = baseIndex.closest(T[j], tSide[j], &targetNormals[j], cosMax);
       }, 512);
     std::vector<double> bd;
@@ -322,7 +310,8 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   baseIndex.build(X);
   out.targetToBase.vertex.resize(m);
   out.targetToBase.weight.resize(m);
-  parallelFor(m, [&](size_t j) {
+  parallelFor(m, [&](size_t k) {
+    const size_t j = targetOrder[k];
     const auto r = static_cast<size_t>(rep[j]);
     SurfaceHit h = baseIndex.closest(T[j], tSide[j], &targetNormals[r], 0.0);
     if (h.tri < 0) h = baseIndex.closest(T[j], tSide[j]);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <tuple>
 #include <utility>
@@ -126,53 +127,99 @@ AffineMap affineFit(const Points& from, const Points& to, const std::vector<char
   return out;
 }
 
+namespace {
+
+// Spreads the low 21 bits of x to every third bit.
+uint64_t spreadBits(uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffULL;
+  x = (x | x << 16) & 0x1f0000ff0000ffULL;
+  x = (x | x << 8) & 0x100f00f00f00f00fULL;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+  x = (x | x << 2) & 0x1249249249249249ULL;
+  return x;
+}
+
+}  // namespace
+
+std::vector<size_t> spatialOrder(const Points& x) {
+  Eigen::AlignedBox3d box;
+  for (const Vec3& p : x) box.extend(p);
+  const Vec3 scale = ((1 << 21) - 1) * box.sizes().cwiseMax(1e-300).cwiseInverse();
+  std::vector<std::pair<uint64_t, size_t>> key(x.size());
+  for (size_t i = 0; i < x.size(); ++i) {
+    const Vec3 q = (x[i] - box.min()).cwiseProduct(scale);
+    key[i] = {spreadBits(static_cast<uint64_t>(q.x())) | spreadBits(static_cast<uint64_t>(q.y())) << 1 |
+                  spreadBits(static_cast<uint64_t>(q.z())) << 2,
+              i};
+  }
+  std::sort(key.begin(), key.end(), [&](const auto& a, const auto& b) {
+    if (a.first != b.first) return a.first < b.first;
+    const Vec3 &p = x[a.second], &q = x[b.second];
+    return std::make_tuple(p.x(), p.y(), p.z(), a.second) < std::make_tuple(q.x(), q.y(), q.z(), b.second);
+  });
+  std::vector<size_t> order(x.size());
+  for (size_t i = 0; i < x.size(); ++i) order[i] = key[i].second;
+  return order;
+}
+
 SurfaceIndex::SurfaceIndex(const std::vector<std::array<int, 3>>& tris, std::vector<signed char> sides,
                            size_t vertexCount)
-    : tris_(&tris), sides_(std::move(sides)), around_(vertexTriangles(vertexCount, tris)),
-      boundary_(boundaryVertices(vertexCount, tris)) {
+    : tris_(&tris), sides_(std::move(sides)), boundary_(boundaryVertices(vertexCount, tris)) {
   if (sides_.size() != vertexCount) sides_.assign(vertexCount, NoSide);
   static_assert(kSeamSideCount <= 8, "side bits must fit a byte");
-  triSides_.resize(tris.size());
-  for (size_t t = 0; t < tris.size(); ++t)
-    for (int k = 0; k < 3; ++k) triSides_[t] |= static_cast<unsigned char>(1u << sides_[static_cast<size_t>(tris[t][k])]);
 }
 
 void SurfaceIndex::build(const Points& positions) {
-  positions_ = &positions;
   const auto& tris = *tris_;
-  triNormal_.resize(tris.size());
-  triNormalLength_.resize(tris.size());
-  triCentre_.resize(tris.size());
-  triRadius_.resize(tris.size());
-  for (size_t t = 0; t < tris.size(); ++t) {
-    const Vec3& a = positions[static_cast<size_t>(tris[t][0])];
-    triNormal_[t] = (positions[static_cast<size_t>(tris[t][1])] - a).cross(positions[static_cast<size_t>(tris[t][2])] - a);
-    triNormalLength_[t] = triNormal_[t].norm();
-    Vec3 c = Vec3::Zero();
-    for (int k = 0; k < 3; ++k) c += positions[static_cast<size_t>(tris[t][k])];
-    triCentre_[t] = c / 3.0;
-    double r2 = 0;
-    for (int k = 0; k < 3; ++k) r2 = std::max(r2, (positions[static_cast<size_t>(tris[t][k])] - triCentre_[t]).squaredNorm());
-    triRadius_[t] = std::sqrt(r2);
+  // Internal vertices: those on a triangle, along the Z-curve.
+  std::vector<char> used(positions.size(), 0);
+  for (const auto& t : tris) used[static_cast<size_t>(t[0])] = used[static_cast<size_t>(t[1])] = used[static_cast<size_t>(t[2])] = 1;
+  std::vector<int> internal(positions.size(), -1);
+  position_.clear();
+  side_.clear();
+  for (size_t v : spatialOrder(positions)) {
+    if (!used[v]) continue;
+    internal[v] = static_cast<int>(position_.size());
+    position_.push_back(positions[v]);
+    side_.push_back(sides_[v]);
   }
+  // Internal triangles along the Z-curve of their centroids.
+  Points centre(tris.size());
+  for (size_t t = 0; t < tris.size(); ++t)
+    centre[t] = (positions[static_cast<size_t>(tris[t][0])] + positions[static_cast<size_t>(tris[t][1])] +
+                 positions[static_cast<size_t>(tris[t][2])]) / 3.0;
+  const std::vector<size_t> triOrder = spatialOrder(centre);
+  corner_.resize(tris.size());
+  original_.resize(tris.size());
+  triSides_.assign(tris.size(), 0);
+  geometry_.resize(tris.size());
+  for (size_t i = 0; i < tris.size(); ++i) {
+    const size_t t = triOrder[i];
+    original_[i] = static_cast<int>(t);
+    for (int k = 0; k < 3; ++k) {
+      corner_[i][k] = internal[static_cast<size_t>(tris[t][k])];
+      triSides_[i] |= static_cast<unsigned char>(1u << side_[static_cast<size_t>(corner_[i][k])]);
+    }
+    const Vec3 &a = position_[static_cast<size_t>(corner_[i][0])], &b = position_[static_cast<size_t>(corner_[i][1])],
+               &c = position_[static_cast<size_t>(corner_[i][2])];
+    TriangleGeometry& g = geometry_[i];
+    g.normal = (b - a).cross(c - a);
+    g.normalLength = g.normal.norm();
+    g.centre = centre[t];
+    g.radius = std::sqrt(std::max({(a - g.centre).squaredNorm(), (b - g.centre).squaredNorm(), (c - g.centre).squaredNorm()}));
+  }
+  around_ = vertexTriangles(position_.size(), corner_);
   // One tree for every side: a query leaves out the excluded side's points
   // as it searches (PointTree::nearestWhere), which costs less than building
   // a tree per side (7 of them, rebuilt at each affine iteration for the base).
-  Points pts;
-  std::vector<int> ids;
-  pts.reserve(positions.size());
-  ids.reserve(positions.size());
-  for (size_t v = 0; v < positions.size(); ++v) {
-    if (around_.start[v] == around_.start[v + 1]) continue;  // not on any triangle
-    pts.push_back(positions[v]);
-    ids.push_back(static_cast<int>(v));
-  }
-  tree_ = std::make_unique<PointTree>(std::move(pts), std::move(ids));
+  std::vector<int> ids(position_.size());
+  for (size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<int>(i);
+  tree_ = std::make_unique<PointTree>(position_, std::move(ids));
 }
 
 SurfaceHit SurfaceIndex::closest(const Vec3& p, int side, const Vec3* normal, double cosMax) const {
   const int excluded = oppositeSide(side);
-  const Points& x = *positions_;
   // On a face mesh the closest surface point lies on a triangle around one of
   // the few nearest vertices.
   constexpr size_t K = 8;
@@ -180,7 +227,7 @@ SurfaceHit SurfaceIndex::closest(const Vec3& p, int side, const Vec3* normal, do
   double d2[K];
   const size_t found = excluded == NoSide
                            ? tree_->nearest(p, K, ids, d2)
-                           : tree_->nearestWhere(p, K, ids, d2, [&](int v) { return sides_[static_cast<size_t>(v)] != excluded; });
+                           : tree_->nearestWhere(p, K, ids, d2, [&](int v) { return side_[static_cast<size_t>(v)] != excluded; });
   SurfaceHit best;
   best.dist2 = std::numeric_limits<double>::infinity();
   // The nearest vertices are neighbours, so their fans overlap: each
@@ -193,8 +240,8 @@ SurfaceHit SurfaceIndex::closest(const Vec3& p, int side, const Vec3* normal, do
   const unsigned excludedBit = excluded != NoSide ? 1u << excluded : 0u;
   double bestDist = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < found; ++k)
-    for (int i = around_.start[ids[k]]; i < around_.start[ids[k] + 1]; ++i) {
-      const int ti = around_.tri[i];
+    for (int i = around_.start[static_cast<size_t>(ids[k])]; i < around_.start[static_cast<size_t>(ids[k]) + 1]; ++i) {
+      const int ti = around_.tri[static_cast<size_t>(i)];
       if (std::find(tested, tested + testedCount, ti) != tested + testedCount) continue;
       if (testedCount < kRoom) tested[testedCount++] = ti;
       if (triSides_[static_cast<size_t>(ti)] & excludedBit) continue;
@@ -202,18 +249,18 @@ SurfaceHit SurfaceIndex::closest(const Vec3& p, int side, const Vec3* normal, do
       // that cannot beat the best so far is skipped (it could never have
       // replaced it), which leaves ~5 of the ~25 triangles to the full test.
       // The margin keeps rounding from skipping a tie.
-      const double reach = triRadius_[static_cast<size_t>(ti)] + bestDist;
-      if ((triCentre_[static_cast<size_t>(ti)] - p).squaredNorm() > reach * reach * (1 + 1e-9)) continue;
-      const auto& t = (*tris_)[static_cast<size_t>(ti)];
-      if (normal) {
-        const double len = triNormalLength_[static_cast<size_t>(ti)];
-        if (!(len > 0) || triNormal_[static_cast<size_t>(ti)].dot(*normal) < cosMax * len) continue;
-      }
-      const auto w = closestOnTriangle(p, x[t[0]], x[t[1]], x[t[2]]);
-      const Vec3 q = w[0] * x[t[0]] + w[1] * x[t[1]] + w[2] * x[t[2]];
+      const TriangleGeometry& g = geometry_[static_cast<size_t>(ti)];
+      const double reach = g.radius + bestDist;
+      if ((g.centre - p).squaredNorm() > reach * reach * (1 + 1e-9)) continue;
+      if (normal && (!(g.normalLength > 0) || g.normal.dot(*normal) < cosMax * g.normalLength)) continue;
+      const auto& c = corner_[static_cast<size_t>(ti)];
+      const Vec3 &a = position_[static_cast<size_t>(c[0])], &b = position_[static_cast<size_t>(c[1])],
+                 &e = position_[static_cast<size_t>(c[2])];
+      const auto w = closestOnTriangle(p, a, b, e);
+      const Vec3 q = w[0] * a + w[1] * b + w[2] * e;
       const double d = (q - p).squaredNorm();
       if (d < best.dist2) {
-        best = {ti, w, q, d};
+        best = {original_[static_cast<size_t>(ti)], w, q, d};
         bestDist = std::sqrt(d);
       }
     }

@@ -31,6 +31,11 @@ std::vector<int> coincidentRepresentatives(const Points& positions);
 std::vector<std::array<int, 3>> weldedAndOriented(const std::vector<std::array<int, 3>>& tris,
                                                   const std::vector<int>& representative);
 
+/// The indices 0..n-1 of the points in Morton (Z-curve) order of their
+/// positions, ties by position then index: neighbours in space come out
+/// near each other, and the order depends on the positions alone.
+std::vector<size_t> spatialOrder(const Points& positions);
+
 /// x -> linear x + shift.
 struct AffineMap {
   Eigen::Matrix3d linear = Eigen::Matrix3d::Identity();
@@ -70,22 +75,30 @@ public:
 private:
   const std::vector<std::array<int, 3>>* tris_;
   std::vector<signed char> sides_;
-  /// Per triangle, bit e set when one of its vertices is on side e.
-  std::vector<unsigned char> triSides_;
-  VertexTriangles around_;
   std::vector<char> boundary_;
-  const Points* positions_ = nullptr;
-  /// Per triangle at the built positions: (b - a) x (c - a) and its length,
-  /// for the normal check (a query tests each of ~20 triangles; the target's
-  /// index serves every iteration of the registration).
-  Points triNormal_;
-  std::vector<double> triNormalLength_;
-  /// Per triangle at the built positions: centroid and the radius of the
-  /// sphere around it through the farthest corner.
-  Points triCentre_;
-  std::vector<double> triRadius_;
-  /// Every vertex on a triangle.
-  std::unique_ptr<PointTree> tree_;
+
+  // === Built by build(), in the spatial order of its positions
+  // A query reads the fans of 8 neighbouring vertices and ~25 triangles; in
+  // the mesh's own order those are scattered over ~20 MB for a 100k target,
+  // and the query waits on memory. Renumbered along a Z-curve, neighbours
+  // share cache lines (a query costs ~40% less).
+  /// Per triangle, what the query reads, in one cache line: the centroid and
+  /// the radius of the sphere around it through the farthest corner, and
+  /// (b - a) x (c - a) and its length for the normal check.
+  struct TriangleGeometry {
+    Vec3 centre;
+    double radius;
+    Vec3 normal;
+    double normalLength;
+  };
+  Points position_;                              ///< per internal vertex
+  std::vector<signed char> side_;                ///< per internal vertex
+  std::vector<std::array<int, 3>> corner_;       ///< per internal triangle: internal vertices, the caller's order
+  std::vector<int> original_;                    ///< per internal triangle: its index in tris()
+  std::vector<unsigned char> triSides_;          ///< per internal triangle: bit e set for a vertex on side e
+  std::vector<TriangleGeometry> geometry_;       ///< per internal triangle
+  VertexTriangles around_;                       ///< internal vertex -> internal triangles
+  std::unique_ptr<PointTree> tree_;              ///< internal vertices, ids = internal ids
 };
 
 }  // namespace ft
