@@ -20,7 +20,9 @@
 #include <Eigen/Sparse>
 #include <Eigen/CholmodSupport>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <future>
 
 namespace ft {
 
@@ -209,6 +211,70 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
       if (tOk[j] && th[j].dist2 > reject * reject) tOk[j] = 0;
   };
 
+  // Stage 2's systems. Every vertex has a data weight of 1 (its closest
+  // target point, or where it is now when that match was dropped), so the
+  // system matrix only changes with the stiffness and landmark weight: one
+  // factorization per step, back-substitutions for the iterations within it.
+  // A step's matrix does not depend on the fit, so each factorization runs on
+  // another thread while the fit works (step 0's during the affine stage,
+  // step s+1's during step s): it is the largest part that does not split
+  // over cores. Two solvers take turns.
+  const SpMat K = bendingMatrix(n, btris);
+  const int steps = std::max(1, prm.stiffnessSteps);
+  const int total = steps * prm.iterationsPerStep;
+  const bool useBoundary = !targetBoundary.empty() && prm.boundaryWeight > 0;
+  struct StepSystem {
+    double alpha, beta;
+  };
+  auto stepSystem = [&](int step) {
+    const double f = steps == 1 ? 1.0 : static_cast<double>(step) / (steps - 1);
+    return StepSystem{prm.stiffnessStart * std::pow(prm.stiffnessEnd / prm.stiffnessStart, f),
+                      prm.landmarkWeight * std::pow(prm.stiffnessEnd / prm.stiffnessStart, prm.landmarkDecay * f)};
+  };
+  auto matrixAt = [&](int step) {
+    const StepSystem sys = stepSystem(step);
+    std::vector<double> w(n, 1.0);
+    for (int k : bIn.keyPoints) w[static_cast<size_t>(k)] += sys.beta;
+    if (useBoundary)
+      for (size_t i = 0; i < n; ++i)
+        if (baseIndex.boundary()[i]) w[i] += prm.boundaryWeight;
+    SpMat H = sys.alpha * K;
+    for (size_t i = 0; i < n; ++i) H.coeffRef(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) += w[i];
+    return H;
+  };
+  // CHOLMOD's supernodal factorization: the bending system has wide fill,
+  // where it is several times faster than Eigen's simplicial one.
+  std::array<Eigen::CholmodSupernodalLLT<SpMat>, 2> solvers;
+  {
+    const SpMat H0 = matrixAt(0);
+    for (auto& solver : solvers) {
+      // Nested dissection (METIS) orders the bending system of the 11k ICT
+      // base with 1.36e8 flops per factorization against AMD's 2.17e8
+      // (CHOLMOD's default pick). Without METIS in CHOLMOD the analysis
+      // fails and CHOLMOD chooses.
+      solver.cholmod().nmethods = 1;
+      solver.cholmod().method[0].ordering = CHOLMOD_METIS;
+      solver.analyzePattern(H0);
+      if (solver.cholmod().status != CHOLMOD_OK) {
+        solver.cholmod().nmethods = 0;
+        solver.analyzePattern(H0);
+      }
+    }
+  }
+  auto factorize = [&](int step) {
+    auto& solver = solvers[static_cast<size_t>(step % 2)];
+    solver.factorize(matrixAt(step));
+    return solver.info() == Eigen::Success;
+  };
+  // Deferred (run by get()) when the thread cap is 1.
+  const auto launch = threadCount() > 1 ? std::launch::async : std::launch::deferred;
+  std::future<bool> nextFactor = std::async(launch, factorize, 0);
+  auto factorized = [&](int step) -> const Eigen::CholmodSupernodalLLT<SpMat>& {
+    if (!nextFactor.get()) throw NumericalError("the registration system could not be factorized");
+    if (step + 1 < steps) nextFactor = std::async(launch, factorize, step + 1);
+    return solvers[static_cast<size_t>(step % 2)];
+  };
+
   // Stage 1: one affine map for the whole base (12 unknowns), so that a face
   // stretched along one axis is met before any local bending is asked for.
   Eigen::Matrix3d affineLinear = Eigen::Matrix3d::Identity();
@@ -244,43 +310,10 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   const Points B0 = X;  // the affinely aligned base: rest of the non-rigid stage
 
   // Stage 2: a displacement per vertex under a bending stiffness that
-  // loosens step by step. Every vertex has a data weight of 1 (its closest
-  // target point, or where it is now when that match was dropped), so the
-  // system matrix only changes with the stiffness: one factorization per step,
-  // back-substitutions for the iterations within it.
-  const SpMat K = bendingMatrix(n, btris);
-  // CHOLMOD's supernodal factorization: the bending system has wide fill,
-  // where it is several times faster than Eigen's simplicial one.
-  Eigen::CholmodSupernodalLLT<SpMat> solver;
-  const int steps = std::max(1, prm.stiffnessSteps);
-  const int total = steps * prm.iterationsPerStep;
+  // loosens step by step (the loop below).
   for (int step = 0; step < steps; ++step) {
-    const double f = steps == 1 ? 1.0 : static_cast<double>(step) / (steps - 1);
-    const double alpha = prm.stiffnessStart * std::pow(prm.stiffnessEnd / prm.stiffnessStart, f);
-    const double beta = prm.landmarkWeight * std::pow(prm.stiffnessEnd / prm.stiffnessStart, prm.landmarkDecay * f);
-    std::vector<double> w(n, 1.0);
-    for (int k : bIn.keyPoints) w[static_cast<size_t>(k)] += beta;
-    const bool useBoundary = !targetBoundary.empty() && prm.boundaryWeight > 0;
-    if (useBoundary)
-      for (size_t i = 0; i < n; ++i)
-        if (baseIndex.boundary()[i]) w[i] += prm.boundaryWeight;
-    SpMat H = alpha * K;
-    for (size_t i = 0; i < n; ++i) H.coeffRef(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) += w[i];
-    if (step == 0) {
-      // Nested dissection (METIS) orders the bending system of the 11k ICT
-      // base with 1.36e8 flops per factorization against AMD's 2.17e8
-      // (CHOLMOD's default pick), and each of the steps factorizes it anew.
-      // Without METIS in CHOLMOD the analysis fails and CHOLMOD chooses.
-      solver.cholmod().nmethods = 1;
-      solver.cholmod().method[0].ordering = CHOLMOD_METIS;
-      solver.analyzePattern(H);
-      if (solver.cholmod().status != CHOLMOD_OK) {
-        solver.cholmod().nmethods = 0;
-        solver.analyzePattern(H);
-      }
-    }
-    solver.factorize(H);
-    if (solver.info() != Eigen::Success) throw NumericalError("the registration system could not be factorized");
+    const double beta = stepSystem(step).beta;
+    const Eigen::CholmodSupernodalLLT<SpMat>& solver = factorized(step);
 
     for (int it = 0; it < prm.iterationsPerStep; ++it) {
       report(progress, "registration", 0.2 + 0.8 * (step * prm.iterationsPerStep + it) / total);
