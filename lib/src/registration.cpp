@@ -245,25 +245,29 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   // CHOLMOD's supernodal factorization: the bending system has wide fill,
   // where it is several times faster than Eigen's simplicial one.
   std::array<Eigen::CholmodSupernodalLLT<SpMat>, 2> solvers;
-  {
-    const SpMat H0 = matrixAt(0);
-    for (auto& solver : solvers) {
+  std::array<bool, 2> analyzed{false, false};
+  // Each solver is analyzed on its first factorization, on that thread; every
+  // step's matrix has the same pattern. Only one thread uses a solver at a
+  // time: step s+1's factorization starts after step s-1's solves are done.
+  auto factorize = [&](int step) {
+    const auto k = static_cast<size_t>(step % 2);
+    auto& solver = solvers[k];
+    const SpMat H = matrixAt(step);
+    if (!analyzed[k]) {
       // Nested dissection (METIS) orders the bending system of the 11k ICT
       // base with 1.36e8 flops per factorization against AMD's 2.17e8
       // (CHOLMOD's default pick). Without METIS in CHOLMOD the analysis
       // fails and CHOLMOD chooses.
       solver.cholmod().nmethods = 1;
       solver.cholmod().method[0].ordering = CHOLMOD_METIS;
-      solver.analyzePattern(H0);
+      solver.analyzePattern(H);
       if (solver.cholmod().status != CHOLMOD_OK) {
         solver.cholmod().nmethods = 0;
-        solver.analyzePattern(H0);
+        solver.analyzePattern(H);
       }
+      analyzed[k] = true;
     }
-  }
-  auto factorize = [&](int step) {
-    auto& solver = solvers[static_cast<size_t>(step % 2)];
-    solver.factorize(matrixAt(step));
+    solver.factorize(H);
     return solver.info() == Eigen::Success;
   };
   // Deferred (run by get()) when the thread cap is 1.

@@ -9,23 +9,53 @@
 
 namespace ft {
 
+namespace {
+
+// One undirected edge of a triangle: the larger vertex and the triangle,
+// filed under the smaller vertex.
+struct EdgeRef {
+  int high, tri;
+};
+
+// Every triangle's edges grouped by their lower vertex (edges of vertex a at
+// start[a] .. start[a+1]-1), each group sorted by (higher vertex, triangle):
+// the order one sort of all (low, high, triangle) gives, but by a counting
+// sort and tiny sorts, which took a third of the time of that sort (630k
+// edges for a 100k-vertex mesh).
+std::vector<EdgeRef> groupedEdges(const std::vector<std::array<int, 3>>& tris, std::vector<int>& start) {
+  int top = -1;
+  for (const auto& t : tris) top = std::max({top, t[0], t[1], t[2]});
+  start.assign(static_cast<size_t>(top) + 2, 0);
+  for (const auto& t : tris)
+    for (int k = 0; k < 3; ++k) ++start[static_cast<size_t>(std::min(t[k], t[(k + 1) % 3])) + 1];
+  for (size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
+  std::vector<EdgeRef> edges(static_cast<size_t>(start.back()));
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (size_t i = 0; i < tris.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const int a = tris[i][k], b = tris[i][(k + 1) % 3];
+      edges[static_cast<size_t>(fill[static_cast<size_t>(std::min(a, b))]++)] = {std::max(a, b), static_cast<int>(i)};
+    }
+  for (size_t v = 0; v + 1 < start.size(); ++v)
+    std::sort(edges.begin() + start[v], edges.begin() + start[v + 1],
+              [](const EdgeRef& x, const EdgeRef& y) { return x.high != y.high ? x.high < y.high : x.tri < y.tri; });
+  return edges;
+}
+
+}  // namespace
+
 std::vector<char> boundaryVertices(size_t vertexCount, const std::vector<std::array<int, 3>>& tris) {
   // An edge used by exactly one triangle is a boundary edge.
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(tris.size() * 3);
-  for (const auto& t : tris)
-    for (int k = 0; k < 3; ++k) {
-      const int a = t[k], b = t[(k + 1) % 3];
-      edges.emplace_back(std::min(a, b), std::max(a, b));
-    }
-  std::sort(edges.begin(), edges.end());
+  std::vector<int> start;
+  const std::vector<EdgeRef> edges = groupedEdges(tris, start);
   std::vector<char> out(vertexCount, 0);
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i + 1;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    if (j - i == 1) out[static_cast<size_t>(edges[i].first)] = out[static_cast<size_t>(edges[i].second)] = 1;
-    i = j;
-  }
+  for (size_t a = 0; a + 1 < start.size(); ++a)
+    for (int i = start[a]; i < start[a + 1];) {
+      int j = i + 1;
+      while (j < start[a + 1] && edges[static_cast<size_t>(j)].high == edges[static_cast<size_t>(i)].high) ++j;
+      if (j - i == 1) out[a] = out[static_cast<size_t>(edges[static_cast<size_t>(i)].high)] = 1;
+      i = j;
+    }
   return out;
 }
 
@@ -50,27 +80,26 @@ std::vector<std::array<int, 3>> weldedAndOriented(const std::vector<std::array<i
                                rep[static_cast<size_t>(tri[2])]};
     if (w[0] != w[1] && w[1] != w[2] && w[0] != w[2]) t.push_back(w);
   }
-  // Triangles by undirected edge, to walk each piece across its edges.
-  std::vector<std::tuple<int, int, int>> edges;  // (min, max, triangle)
-  edges.reserve(t.size() * 3);
-  for (size_t i = 0; i < t.size(); ++i)
-    for (int k = 0; k < 3; ++k) {
-      const int a = t[i][k], b = t[i][(k + 1) % 3];
-      edges.emplace_back(std::min(a, b), std::max(a, b), static_cast<int>(i));
+  // Triangles across each manifold edge, to walk each piece across its
+  // edges; a triangle has at most three.
+  std::vector<int> edgeStart;
+  const std::vector<EdgeRef> edges = groupedEdges(t, edgeStart);
+  std::vector<std::array<int, 3>> nbrOf(t.size());
+  std::vector<unsigned char> nbrCount(t.size(), 0);
+  auto link = [&](int from, int to) {
+    auto& c = nbrCount[static_cast<size_t>(from)];
+    if (c < 3) nbrOf[static_cast<size_t>(from)][c++] = to;
+  };
+  for (size_t a = 0; a + 1 < edgeStart.size(); ++a)
+    for (int i = edgeStart[a]; i < edgeStart[a + 1];) {
+      int j = i + 1;
+      while (j < edgeStart[a + 1] && edges[static_cast<size_t>(j)].high == edges[static_cast<size_t>(i)].high) ++j;
+      if (j - i == 2) {  // a manifold edge; non-manifold ones decide nothing
+        link(edges[static_cast<size_t>(i)].tri, edges[static_cast<size_t>(i) + 1].tri);
+        link(edges[static_cast<size_t>(i) + 1].tri, edges[static_cast<size_t>(i)].tri);
+      }
+      i = j;
     }
-  std::sort(edges.begin(), edges.end());
-  std::vector<std::vector<int>> nbr(t.size());
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i;
-    while (j < edges.size() && std::get<0>(edges[j]) == std::get<0>(edges[i]) &&
-           std::get<1>(edges[j]) == std::get<1>(edges[i]))
-      ++j;
-    if (j - i == 2) {  // a manifold edge; non-manifold ones decide nothing
-      nbr[static_cast<size_t>(std::get<2>(edges[i]))].push_back(std::get<2>(edges[i + 1]));
-      nbr[static_cast<size_t>(std::get<2>(edges[i + 1]))].push_back(std::get<2>(edges[i]));
-    }
-    i = j;
-  }
   auto hasDirected = [](const std::array<int, 3>& tri, int a, int b) {
     for (int k = 0; k < 3; ++k)
       if (tri[k] == a && tri[(k + 1) % 3] == b) return true;
@@ -83,7 +112,8 @@ std::vector<std::array<int, 3>> weldedAndOriented(const std::vector<std::array<i
     seen[start] = 1;
     for (size_t q = 0; q < piece.size(); ++q) {
       const auto cur = static_cast<size_t>(piece[q]);
-      for (int nb : nbr[cur]) {
+      for (int m = 0; m < nbrCount[cur]; ++m) {
+        const int nb = nbrOf[cur][static_cast<size_t>(m)];
         const auto o = static_cast<size_t>(nb);
         if (seen[o]) continue;
         seen[o] = 1;
