@@ -2,24 +2,29 @@
 // the correspondence, and its affine map makes the displacement shape-aware.
 #include "facetransfer/transfer.h"
 
+#include "facetransfer/threads.h"
 #include "pieces.h"
 #include "surface_index.h"
 
 #include <Eigen/SVD>
 #include <algorithm>
+#include <future>
 
 namespace ft {
 
 void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangulation& tt,
                                          const Points& targetPositions, const ProgressFn& pf) {
+  // The fit only sees the pieces that carry the landmarks. The target's
+  // split (~0.3 s at 100k vertices) does not depend on the regions, so it
+  // runs on another thread while they are computed.
+  const auto launch = threadCount() > 1 ? std::launch::async : std::launch::deferred;
+  auto targetSplit = std::async(launch, [&] { return splitPieces(targetCommon_, tt.tris, targetKeyPoints_); });
   report(pf, "base regions", 0.0);
   baseRegions_ = geodesicRegions(baseCommon_, bt.tris, baseSources_, settings_.geodesic);
   report(pf, "target regions", 0.1);
   targetRegions_ = geodesicRegions(targetCommon_, tt.tris, targetSources_, settings_.geodesic);
-
-  // The fit only sees the pieces that carry the landmarks.
   const PieceSplit basePieces = splitPieces(baseCommon_, bt.tris, baseKeyPoints_);
-  const PieceSplit targetPieces = splitPieces(targetCommon_, tt.tris, targetKeyPoints_);
+  const PieceSplit targetPieces = targetSplit.get();
   const std::vector<std::array<int, 3>> baseFace = faceTriangles(basePieces, bt.tris);
   const std::vector<std::array<int, 3>> targetFace = faceTriangles(targetPieces, tt.tris);
   // Seam sides only near the openings (within 2% of the face length, 3 mm
