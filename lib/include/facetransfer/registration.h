@@ -33,8 +33,11 @@ struct RegistrationParams {
   /// Bending stiffness relative to one data point, from stiff (the affine fit
   /// barely bends) to loose (follows the target), in geometric steps.
   double stiffnessStart = 6000, stiffnessEnd = 1200;
-  int stiffnessSteps = 8;
-  int iterationsPerStep = 5;
+  /// 5 x 7 closest-point iterations: the ICT cases' E_rel needs ~35 of them
+  /// (30 costs up to 0.003, 24 up to 0.006), while 4 to 8 steps give the
+  /// same results; each step is a factorization.
+  int stiffnessSteps = 5;
+  int iterationsPerStep = 7;
   /// Landmark weight relative to one data point, at the first step. It
   /// decays as (stiffness ratio)^landmarkDecay, so landmarks start the fit
   /// and the surfaces finish it: misplaced landmarks then matter little.
