@@ -20,9 +20,9 @@
 #include <Eigen/Sparse>
 #include <Eigen/CholmodSupport>
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <cstdint>
-#include <tuple>
+#include <future>
 
 namespace ft {
 
@@ -84,46 +84,22 @@ SpMat bendingMatrix(size_t n, const std::vector<std::array<int, 3>>& tris) {
   return K + 0.0 * I;
 }
 
-// Spreads the low 21 bits of x to every third bit (Morton code).
-uint64_t spreadBits(uint64_t x) {
-  x &= 0x1fffff;
-  x = (x | x << 32) & 0x1f00000000ffffULL;
-  x = (x | x << 16) & 0x1f0000ff0000ffULL;
-  x = (x | x << 8) & 0x100f00f00f00f00fULL;
-  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-  x = (x | x << 2) & 0x1249249249249249ULL;
-  return x;
-}
-
 // Up to `count` of the vertices with use[j], evenly spread: every k-th along
-// a Morton curve through their positions, which visits the surface patch by
-// patch, so the sample keeps the mesh's own vertex density. It depends on
-// the positions only, not on the vertex order. All of them (in index order)
-// when there are no more than `count`.
-std::vector<size_t> spreadSample(const Points& x, const std::vector<char>& use, size_t count) {
+// a Z-curve through their positions (`order`, spatialOrder), which visits the
+// surface patch by patch, so the sample keeps the mesh's own vertex density.
+// It depends on the positions only, not on the vertex order. All of them
+// (in index order) when there are no more than `count`.
+std::vector<size_t> spreadSample(const std::vector<size_t>& order, const std::vector<char>& use, size_t count) {
   std::vector<size_t> all;
-  for (size_t j = 0; j < x.size(); ++j)
+  for (size_t j : order)
     if (use[j]) all.push_back(j);
-  if (all.size() <= count) return all;
-  Eigen::AlignedBox3d box;
-  for (size_t j : all) box.extend(x[j]);
-  const Vec3 scale = ((1 << 21) - 1) * box.sizes().cwiseMax(1e-300).cwiseInverse();
-  std::vector<std::pair<uint64_t, size_t>> key;
-  key.reserve(all.size());
-  for (size_t j : all) {
-    const Vec3 q = (x[j] - box.min()).cwiseProduct(scale);
-    key.emplace_back(spreadBits(static_cast<uint64_t>(q.x())) | spreadBits(static_cast<uint64_t>(q.y())) << 1 |
-                         spreadBits(static_cast<uint64_t>(q.z())) << 2,
-                     j);
+  std::vector<size_t> out;
+  if (all.size() <= count) {
+    out = std::move(all);
+  } else {
+    out.resize(count);
+    for (size_t i = 0; i < count; ++i) out[i] = all[i * all.size() / count];
   }
-  // Ties (two vertices in one Morton cell) by position, not by index.
-  std::sort(key.begin(), key.end(), [&](const auto& a, const auto& b) {
-    if (a.first != b.first) return a.first < b.first;
-    const Vec3 &p = x[a.second], &q = x[b.second];
-    return std::make_tuple(p.x(), p.y(), p.z(), a.second) < std::make_tuple(q.x(), q.y(), q.z(), b.second);
-  });
-  std::vector<size_t> out(count);
-  for (size_t i = 0; i < count; ++i) out[i] = key[i * key.size() / count].second;
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -178,7 +154,18 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   const double cosMax = std::cos(prm.maxNormalAngleDeg * M_PI / 180.0);
   // The affine fit's target-to-base term: a spread sample of the target
   // stands in for all of it, each sample weighing for the vertices it skips.
-  const std::vector<size_t> targetSample = spreadSample(T, targetOnSurface, std::max<size_t>(prm.affineTargetSamples, 1));
+  // Queries run in spatial order: consecutive ones then read the same part
+  // of the index from cache (SurfaceIndex keeps its data in that order too).
+  const std::vector<size_t> baseOrder = spatialOrder(B), targetOrder = spatialOrder(T);
+  const std::vector<size_t> targetSample =
+      spreadSample(targetOrder, targetOnSurface, std::max<size_t>(prm.affineTargetSamples, 1));
+  std::vector<size_t> sampleOrder;
+  {
+    std::vector<char> inSample(m, 0);
+    for (size_t j : targetSample) inSample[j] = 1;
+    for (size_t j : targetOrder)
+      if (inSample[j]) sampleOrder.push_back(j);
+  }
   const double targetWeight =
       prm.targetTermWeight * static_cast<double>(n) / static_cast<double>(std::max<size_t>(targetSample.size(), 1));
   // Only base vertices on the given triangles take part (a base's teeth or
@@ -195,10 +182,13 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   auto findMatches = [&](bool targetSide) {
     if (targetSide) baseIndex.build(X);
     const Points xNormals = vertexNormals(X, btris);
-    parallelFor(n, [&](size_t i) { bh[i] = targetIndex.closest(X[i], bSide[i], &xNormals[i], cosMax); }, 512);
+    parallelFor(n, [&](size_t k) {
+      const size_t i = baseOrder[k];
+      bh[i] = targetIndex.closest(X[i], bSide[i], &xNormals[i], cosMax);
+    }, 512);
     if (targetSide)
-      parallelFor(targetSample.size(), [&](size_t s) {
-        const size_t j = targetSample[s];
+      parallelFor(sampleOrder.size(), [&](size_t s) {
+        const size_t j = sampleOrder[s];
         th[j] = baseIndex.closest(T[j], tSide[j], &targetNormals[j], cosMax);
       }, 512);
     std::vector<double> bd;
@@ -219,6 +209,74 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
       if (bOk[i] && bh[i].dist2 > reject * reject) bOk[i] = 0;
     for (size_t j : targetSample)
       if (tOk[j] && th[j].dist2 > reject * reject) tOk[j] = 0;
+  };
+
+  // Stage 2's systems. Every vertex has a data weight of 1 (its closest
+  // target point, or where it is now when that match was dropped), so the
+  // system matrix only changes with the stiffness and landmark weight: one
+  // factorization per step, back-substitutions for the iterations within it.
+  // A step's matrix does not depend on the fit, so each factorization runs on
+  // another thread while the fit works (step 0's during the affine stage,
+  // step s+1's during step s): it is the largest part that does not split
+  // over cores. Two solvers take turns.
+  const SpMat K = bendingMatrix(n, btris);
+  const int steps = std::max(1, prm.stiffnessSteps);
+  const int total = steps * prm.iterationsPerStep;
+  const bool useBoundary = !targetBoundary.empty() && prm.boundaryWeight > 0;
+  struct StepSystem {
+    double alpha, beta;
+  };
+  auto stepSystem = [&](int step) {
+    const double f = steps == 1 ? 1.0 : static_cast<double>(step) / (steps - 1);
+    return StepSystem{prm.stiffnessStart * std::pow(prm.stiffnessEnd / prm.stiffnessStart, f),
+                      prm.landmarkWeight * std::pow(prm.stiffnessEnd / prm.stiffnessStart, prm.landmarkDecay * f)};
+  };
+  auto matrixAt = [&](int step) {
+    const StepSystem sys = stepSystem(step);
+    std::vector<double> w(n, 1.0);
+    for (int k : bIn.keyPoints) w[static_cast<size_t>(k)] += sys.beta;
+    if (useBoundary)
+      for (size_t i = 0; i < n; ++i)
+        if (baseIndex.boundary()[i]) w[i] += prm.boundaryWeight;
+    SpMat H = sys.alpha * K;
+    for (size_t i = 0; i < n; ++i) H.coeffRef(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) += w[i];
+    return H;
+  };
+  // CHOLMOD's supernodal factorization: the bending system has wide fill,
+  // where it is several times faster than Eigen's simplicial one.
+  std::array<Eigen::CholmodSupernodalLLT<SpMat>, 2> solvers;
+  std::array<bool, 2> analyzed{false, false};
+  // Each solver is analyzed on its first factorization, on that thread; every
+  // step's matrix has the same pattern. Only one thread uses a solver at a
+  // time: step s+1's factorization starts after step s-1's solves are done.
+  auto factorize = [&](int step) {
+    const auto k = static_cast<size_t>(step % 2);
+    auto& solver = solvers[k];
+    const SpMat H = matrixAt(step);
+    if (!analyzed[k]) {
+      // Nested dissection (METIS) orders the bending system of the 11k ICT
+      // base with 1.36e8 flops per factorization against AMD's 2.17e8
+      // (CHOLMOD's default pick). Without METIS in CHOLMOD the analysis
+      // fails and CHOLMOD chooses.
+      solver.cholmod().nmethods = 1;
+      solver.cholmod().method[0].ordering = CHOLMOD_METIS;
+      solver.analyzePattern(H);
+      if (solver.cholmod().status != CHOLMOD_OK) {
+        solver.cholmod().nmethods = 0;
+        solver.analyzePattern(H);
+      }
+      analyzed[k] = true;
+    }
+    solver.factorize(H);
+    return solver.info() == Eigen::Success;
+  };
+  // Deferred (run by get()) when the thread cap is 1.
+  const auto launch = threadCount() > 1 ? std::launch::async : std::launch::deferred;
+  std::future<bool> nextFactor = std::async(launch, factorize, 0);
+  auto factorized = [&](int step) -> const Eigen::CholmodSupernodalLLT<SpMat>& {
+    if (!nextFactor.get()) throw NumericalError("the registration system could not be factorized");
+    if (step + 1 < steps) nextFactor = std::async(launch, factorize, step + 1);
+    return solvers[static_cast<size_t>(step % 2)];
   };
 
   // Stage 1: one affine map for the whole base (12 unknowns), so that a face
@@ -256,43 +314,10 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   const Points B0 = X;  // the affinely aligned base: rest of the non-rigid stage
 
   // Stage 2: a displacement per vertex under a bending stiffness that
-  // loosens step by step. Every vertex has a data weight of 1 (its closest
-  // target point, or where it is now when that match was dropped), so the
-  // system matrix only changes with the stiffness: one factorization per step,
-  // back-substitutions for the iterations within it.
-  const SpMat K = bendingMatrix(n, btris);
-  // CHOLMOD's supernodal factorization: the bending system has wide fill,
-  // where it is several times faster than Eigen's simplicial one.
-  Eigen::CholmodSupernodalLLT<SpMat> solver;
-  const int steps = std::max(1, prm.stiffnessSteps);
-  const int total = steps * prm.iterationsPerStep;
+  // loosens step by step (the loop below).
   for (int step = 0; step < steps; ++step) {
-    const double f = steps == 1 ? 1.0 : static_cast<double>(step) / (steps - 1);
-    const double alpha = prm.stiffnessStart * std::pow(prm.stiffnessEnd / prm.stiffnessStart, f);
-    const double beta = prm.landmarkWeight * std::pow(prm.stiffnessEnd / prm.stiffnessStart, prm.landmarkDecay * f);
-    std::vector<double> w(n, 1.0);
-    for (int k : bIn.keyPoints) w[static_cast<size_t>(k)] += beta;
-    const bool useBoundary = !targetBoundary.empty() && prm.boundaryWeight > 0;
-    if (useBoundary)
-      for (size_t i = 0; i < n; ++i)
-        if (baseIndex.boundary()[i]) w[i] += prm.boundaryWeight;
-    SpMat H = alpha * K;
-    for (size_t i = 0; i < n; ++i) H.coeffRef(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) += w[i];
-    if (step == 0) {
-      // Nested dissection (METIS) orders the bending system of the 11k ICT
-      // base with 1.36e8 flops per factorization against AMD's 2.17e8
-      // (CHOLMOD's default pick), and each of the steps factorizes it anew.
-      // Without METIS in CHOLMOD the analysis fails and CHOLMOD chooses.
-      solver.cholmod().nmethods = 1;
-      solver.cholmod().method[0].ordering = CHOLMOD_METIS;
-      solver.analyzePattern(H);
-      if (solver.cholmod().status != CHOLMOD_OK) {
-        solver.cholmod().nmethods = 0;
-        solver.analyzePattern(H);
-      }
-    }
-    solver.factorize(H);
-    if (solver.info() != Eigen::Success) throw NumericalError("the registration system could not be factorized");
+    const double beta = stepSystem(step).beta;
+    const Eigen::CholmodSupernodalLLT<SpMat>& solver = factorized(step);
 
     for (int it = 0; it < prm.iterationsPerStep; ++it) {
       report(progress, "registration", 0.2 + 0.8 * (step * prm.iterationsPerStep + it) / total);
@@ -322,7 +347,8 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   baseIndex.build(X);
   out.targetToBase.vertex.resize(m);
   out.targetToBase.weight.resize(m);
-  parallelFor(m, [&](size_t j) {
+  parallelFor(m, [&](size_t k) {
+    const size_t j = targetOrder[k];
     const auto r = static_cast<size_t>(rep[j]);
     SurfaceHit h = baseIndex.closest(T[j], tSide[j], &targetNormals[r], 0.0);
     if (h.tri < 0) h = baseIndex.closest(T[j], tSide[j]);
