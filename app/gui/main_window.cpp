@@ -35,6 +35,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressBar>
+#include <QProgressDialog>
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSettings>
@@ -712,16 +713,49 @@ void MainWindow::closeEvent(QCloseEvent* e) {
 
 // === Files
 
-bool MainWindow::openBase(const QString& mesh, const QString& shapesDir) {
-  QApplication::setOverrideCursor(Qt::WaitCursor);
-  try {
-    project_.loadBase(mesh, shapesDir);
-  } catch (const std::exception& e) {
-    QApplication::restoreOverrideCursor();
-    showError(tr("Cannot open the base"), QString::fromStdString(e.what()));
+bool MainWindow::runOnWorker(const QString& what, const std::function<void()>& work, QString* error) {
+  if (workerBusy_) {
+    *error = tr("%1: the app is still reading another file").arg(what);
     return false;
   }
+  workerBusy_ = true;
+  QApplication::setOverrideCursor(Qt::WaitCursor);
+  QFuture<QString> job = QtConcurrent::run([work]() -> QString {
+    try {
+      work();
+    } catch (const std::exception& e) {
+      return QString::fromStdString(e.what());
+    }
+    return QString();
+  });
+  // The window keeps painting meanwhile; a busy dialog (window-modal, so
+  // no edit can interleave) comes up if the reading takes a while.
+  QProgressDialog busy(what, QString(), 0, 0, this);
+  busy.setObjectName(QStringLiteral("busyDialog"));
+  busy.setWindowModality(Qt::WindowModal);
+  busy.setMinimumDuration(400);
+  busy.setCancelButton(nullptr);
+  QFutureWatcher<QString> watcher;
+  QEventLoop loop;
+  connect(&watcher, &QFutureWatcher<QString>::finished, &loop, &QEventLoop::quit);
+  watcher.setFuture(job);
+  if (!job.isFinished()) loop.exec(QEventLoop::ExcludeUserInputEvents);
+  busy.close();
   QApplication::restoreOverrideCursor();
+  workerBusy_ = false;
+  *error = job.result();
+  return error->isEmpty();
+}
+
+bool MainWindow::openBase(const QString& mesh, const QString& shapesDir) {
+  Project::BaseRead read;
+  QString error;
+  if (!runOnWorker(tr("Reading the base %1…").arg(QFileInfo(mesh).fileName()),
+                   [&] { read = Project::readBase(mesh, shapesDir); }, &error)) {
+    showError(tr("Cannot open the base"), error);
+    return false;
+  }
+  project_.adoptBase(std::move(read));
   statusBar()->showMessage(tr("Base: %1 vertices, %2 poses")
                                .arg(project_.base()->neutral.vertexCount())
                                .arg(project_.base()->poses.size()), 5000);
@@ -729,12 +763,14 @@ bool MainWindow::openBase(const QString& mesh, const QString& shapesDir) {
 }
 
 bool MainWindow::openTarget(const QString& mesh) {
-  try {
-    project_.loadTarget(mesh);
-  } catch (const std::exception& e) {
-    showError(tr("Cannot open the target"), QString::fromStdString(e.what()));
+  std::shared_ptr<const ft::Mesh> read;
+  QString error;
+  if (!runOnWorker(tr("Reading the target %1…").arg(QFileInfo(mesh).fileName()),
+                   [&] { read = Project::readTarget(mesh); }, &error)) {
+    showError(tr("Cannot open the target"), error);
     return false;
   }
+  project_.adoptTarget(std::move(read), mesh);
   return true;
 }
 
@@ -771,30 +807,46 @@ bool MainWindow::importLiveLink(const QString& csv) {
 }
 
 bool MainWindow::importObjSequence(const QString& dir) {
-  QApplication::setOverrideCursor(Qt::WaitCursor);
+  // Read, and with a setup transferred, on a worker.
+  Project::ObjSequenceRead read;
+  QString error;
+  const auto base = project_.baseShared();
+  const auto setup = project_.setupShared();
+  const auto transferred = project_.transferredShared();
   QStringList notes;
+  if (!runOnWorker(tr("Reading the OBJ sequence %1…").arg(QFileInfo(dir).fileName()),
+                   [&] { read = Project::readObjSequence(dir, 0, base, setup, transferred); }, &error)) {
+    showError(tr("Cannot import the OBJ sequence"), error);
+    return false;
+  }
   try {
-    notes = project_.importObjSequence(dir);
+    notes = project_.adoptObjSequence(std::move(read));
   } catch (const std::exception& e) {
-    QApplication::restoreOverrideCursor();
     showError(tr("Cannot import the OBJ sequence"), QString::fromStdString(e.what()));
     return false;
   }
-  QApplication::restoreOverrideCursor();
   statusBar()->showMessage(tr("%1: %2").arg(QFileInfo(dir).fileName(), notes.join(QStringLiteral("; "))), 8000);
   return true;
 }
 
 bool MainWindow::loadGroundTruth(const QString& dir) {
-  QApplication::setOverrideCursor(Qt::WaitCursor);
-  try {
-    project_.loadGroundTruth(dir);
-  } catch (const std::exception& e) {
-    QApplication::restoreOverrideCursor();
-    showError(tr("Cannot load the ground truth"), QString::fromStdString(e.what()));
+  const auto target = project_.targetShared();
+  if (!target) {
+    showError(tr("Cannot load the ground truth"), tr("%1: open the target before its ground truth").arg(dir));
     return false;
   }
-  QApplication::restoreOverrideCursor();
+  std::shared_ptr<const Project::GroundTruth> read;
+  QString error;
+  if (!runOnWorker(tr("Reading the ground truth in %1…").arg(dir), [&] { read = Project::readGroundTruth(dir, *target); },
+                   &error)) {
+    showError(tr("Cannot load the ground truth"), error);
+    return false;
+  }
+  if (project_.targetShared() != target) {
+    showError(tr("Cannot load the ground truth"), tr("%1: the target changed while it was read").arg(dir));
+    return false;
+  }
+  project_.adoptGroundTruth(std::move(read), dir);
   const ft::EvalCase* gt = project_.groundTruth();
   int matched = 0;
   for (const auto& name : project_.poseNames()) matched += project_.truthOf(name) != nullptr;
@@ -808,15 +860,17 @@ bool MainWindow::loadGroundTruth(const QString& dir) {
 }
 
 bool MainWindow::openProject(const QString& file) {
-  QApplication::setOverrideCursor(Qt::WaitCursor);
-  try {
-    project_.open(file);
-  } catch (const std::exception& e) {
-    QApplication::restoreOverrideCursor();
-    showError(tr("Cannot open the project"), QString::fromStdString(e.what()));
+  // The meshes are read on a worker; the document changes in one step after.
+  const QString abs = QFileInfo(file).absoluteFilePath();
+  std::shared_ptr<const Project::Contents> read;
+  QString error;
+  if (!runOnWorker(tr("Opening %1…").arg(QFileInfo(abs).fileName()), [&] { read = Project::readProjectFile(abs); },
+                   &error)) {
+    showError(tr("Cannot open the project"), error);
     return false;
   }
-  QApplication::restoreOverrideCursor();
+  project_.adopt(*read, abs);
+  project_.setModified(false);
   addRecent(project_.projectFile());
   updateTitle();
   return true;

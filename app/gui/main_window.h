@@ -9,6 +9,7 @@
 #include <QMainWindow>
 #include <QTimer>
 #include <atomic>
+#include <functional>
 #include <memory>
 
 class QAction;
@@ -156,6 +157,10 @@ private:
   QWidget* buildSettingsPanel();
   QWidget* buildTimelinePanel();
   void showError(const QString& title, const QString& text);
+  /// Runs `work` (reading files, no document access) on a worker while the
+  /// event loop goes on without user input; false and the exception's text
+  /// in `error` if it threw.
+  bool runOnWorker(const QString& what, const std::function<void()>& work, QString* error);
   bool maybeSave();
   QString saveDestination();
   void addRecent(const QString& file);
@@ -231,6 +236,7 @@ private:
   bool prompts_ = true;
   bool recoverWithoutAsking_ = false;
   bool syncing_ = false;
+  bool workerBusy_ = false;
   bool updatingInspector_ = false;
 
   QTimer playTimer_, autosaveTimer_, autosaveDebounce_, progressPoll_;

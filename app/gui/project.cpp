@@ -188,51 +188,33 @@ std::vector<std::string> Project::poseNames() const {
   return names;
 }
 
-void Project::loadBase(const QString& path, const QString& shapesDir) {
-  auto b = std::make_shared<ft::BaseModel>(ft::loadBase(path.toStdString(), shapesDir.toStdString()));
-  base_ = std::move(b);
-  keyPoseStart_ = int(base_->poses.size());
-  // The base glTF's own weight animations are there from the start.
-  animations_.clear();
-  const std::vector<std::string> names = poseNames();
-  for (const auto& seq : base_->sequences) {
-    if (!seq.weightDriven() || seq.times.empty()) continue;
-    Animation a;
-    a.name = uniqueAnimationName(seq.name.empty() ? QStringLiteral("animation") : QString::fromStdString(seq.name));
-    a.kind = QStringLiteral("gltf");
-    a.keys = clipKeys(seq, names, {});
-    if (!a.keys.poses.empty()) animations_.push_back(std::move(a));
-  }
-  basePath_ = QFileInfo(path).absoluteFilePath();
-  shapesDir_ = shapesDir.isEmpty() ? QString() : QFileInfo(shapesDir).absoluteFilePath();
-  points_[0].fill(-1);
-  setup_.reset();
-  transferred_ = std::make_shared<std::vector<ft::Points>>();
-  emit baseChanged();
-  emit animationsChanged();
-  emit landmarksChanged(Model::Base);
-  emit setupChanged();
-  markEdited();
-}
+// === Reading (no document touched: safe on a worker)
 
-QString Project::uniqueAnimationName(const QString& wanted) const {
-  auto taken = [this](const QString& n) {
-    for (const auto& a : animations_)
+namespace {
+
+QString uniqueName(const std::vector<Project::Animation>& taken, const QString& wanted) {
+  auto used = [&](const QString& n) {
+    for (const auto& a : taken)
       if (a.name == n) return true;
     return false;
   };
   QString name = wanted;
-  for (int k = 2; taken(name); ++k) name = QStringLiteral("%1 (%2)").arg(wanted).arg(k);
+  for (int k = 2; used(name); ++k) name = QStringLiteral("%1 (%2)").arg(wanted).arg(k);
   return name;
 }
 
-QStringList Project::importLiveLink(const QString& csv, double fps) {
+std::vector<std::string> namesOf(const ft::BaseModel& b, size_t count) {
+  std::vector<std::string> names;
+  for (size_t k = 0; k < count && k < b.poses.size(); ++k) names.push_back(b.poses[k].name);
+  return names;
+}
+
+// A Live Link take's channels matched to the base's own poses (not the
+// frames of an OBJ sequence).
+Project::Animation liveLinkAnimation(const QString& csv, double fps, const std::vector<std::string>& names,
+                                     QStringList* notes) {
   const std::string file = csv.toStdString();
-  if (!base_) throw ft::InputError(file, "open a base before a Live Link take");
   const ft::LiveLinkTake take = ft::readLiveLinkCsv(file, fps);
-  // The take drives the base's own poses, not the frames of an OBJ sequence.
-  std::vector<std::string> names = poseNames();
-  names.resize(size_t(keyPoseStart_));
   const ft::ChannelMapping m = ft::mapChannels(take.channels, names);
   if (m.mappedCount() == 0)
     throw ft::InputError(file, "none of its " + std::to_string(take.channels.size()) +
@@ -242,51 +224,50 @@ QStringList Project::importLiveLink(const QString& csv, double fps) {
   std::vector<char> keep(names.size(), 0);
   for (const auto& ps : m.poses)
     for (int p : ps) keep[size_t(p)] = 1;
-  Animation a;
-  a.name = uniqueAnimationName(QFileInfo(csv).completeBaseName());
+  Project::Animation a;
+  a.name = QFileInfo(csv).completeBaseName();
   a.kind = QStringLiteral("livelink");
   a.source = QFileInfo(csv).absoluteFilePath();
   a.fps = fps;
   a.keys = clipKeys(seq, names, keep);
-  animations_.push_back(std::move(a));
-  QStringList notes;
-  notes << QObject::tr("%1 of %2 channels drive poses").arg(m.mappedCount()).arg(take.channels.size());
-  auto list = [](const std::vector<std::string>& v) {
-    QStringList l;
-    for (const auto& s : v) l << QString::fromStdString(s);
-    return l.join(QStringLiteral(", "));
-  };
-  if (!m.unmapped.empty())
-    notes << QObject::tr("%1 channel(s) match no pose and are dropped: %2").arg(m.unmapped.size()).arg(list(m.unmapped));
-  if (!m.rotations.empty()) notes << QObject::tr("head and eye rotations ignored: %1").arg(list(m.rotations));
-  emit animationsChanged();
-  markEdited();
-  return notes;
+  if (notes) {
+    auto list = [](const std::vector<std::string>& v) {
+      QStringList l;
+      for (const auto& x : v) l << QString::fromStdString(x);
+      return l.join(QStringLiteral(", "));
+    };
+    *notes << QObject::tr("%1 of %2 channels drive poses").arg(m.mappedCount()).arg(take.channels.size());
+    if (!m.unmapped.empty())
+      *notes << QObject::tr("%1 channel(s) match no pose and are dropped: %2").arg(m.unmapped.size()).arg(list(m.unmapped));
+    if (!m.rotations.empty()) *notes << QObject::tr("head and eye rotations ignored: %1").arg(list(m.rotations));
+  }
+  return a;
 }
 
-QStringList Project::importObjSequence(const QString& dir, double fps) {
+// The frames of an OBJ sequence as key poses appended to `base`, and the
+// animation that blends them.
+Project::Animation objSequenceAnimation(const QString& dir, double fps, ft::BaseModel& base, QStringList* notes) {
   const std::string folder = dir.toStdString();
-  if (!base_) throw ft::InputError(folder, "open a base before an OBJ sequence of it");
   const ft::ObjSequenceFolder f = ft::scanObjSequence(folder);
-  if (f.files.size() > size_t(kMaxObjSequenceFrames))
+  if (f.files.size() > size_t(Project::kMaxObjSequenceFrames))
     throw ft::InputError(folder, std::to_string(f.files.size()) + " frames: the app takes at most " +
-                                     std::to_string(kMaxObjSequenceFrames) + " (the CLI's --base-obj-seq takes any number)");
+                                     std::to_string(Project::kMaxObjSequenceFrames) +
+                                     " (the CLI's --base-obj-seq takes any number)");
   const double rate = fps > 0 ? fps : f.manifestFps > 0 ? f.manifestFps : 30;
   // Frames move away from the base neutral, so the first may already be an expression.
-  const ft::Sequence seq = ft::readObjSequence(f, base_->neutral.positions, rate);
-  auto b = std::make_shared<ft::BaseModel>(*base_);
+  const ft::Sequence seq = ft::readObjSequence(f, base.neutral.positions, rate);
   ft::ClipKeys keys;
   keys.times = seq.times;
   for (size_t k = 0; k < seq.positions.size(); ++k) {
     ft::Pose pose;
     pose.name = QFileInfo(QString::fromStdString(f.files[k])).completeBaseName().toStdString();
-    if (b->poseIndex(pose.name) >= 0)
+    if (base.poseIndex(pose.name) >= 0)
       throw ft::InputError(f.files[k], "its name '" + pose.name + "' is already a pose of the base (imported twice?)");
     pose.displacement.resize(seq.positions[k].size());
     for (size_t v = 0; v < pose.displacement.size(); ++v)
-      pose.displacement[v] = seq.positions[k][v] - base_->neutral.positions[v];
+      pose.displacement[v] = seq.positions[k][v] - base.neutral.positions[v];
     keys.poses.push_back(pose.name);
-    b->poses.push_back(std::move(pose));
+    base.poses.push_back(std::move(pose));
   }
   // Frame k is weight 1 on its own key pose: linear blending between keys
   // is then linear blending between frames, as the CLI plays them.
@@ -299,35 +280,181 @@ QStringList Project::importObjSequence(const QString& dir, double fps) {
     const double t0 = keys.times.front();
     for (double& t : keys.times) t -= t0;
   }
-  const size_t before = base_->poses.size();
-  base_ = std::move(b);
-  if (setup_ && transferred_->size() == before) {
-    auto poses = std::make_shared<std::vector<ft::Points>>(*transferred_);
-    for (size_t k = before; k < base_->poses.size(); ++k)
-      poses->push_back(setup_->transferDisplacement(base_->poses[k].displacement));
-    transferred_ = std::move(poses);
-  }
-  Animation a;
-  a.name = uniqueAnimationName(QString::fromStdString(f.name));
+  Project::Animation a;
+  a.name = QString::fromStdString(f.name);
   a.kind = QStringLiteral("obj_sequence");
   a.source = QFileInfo(dir).absoluteFilePath();
   a.fps = rate;
   a.keys = std::move(keys);
-  animations_.push_back(std::move(a));
-  QStringList notes;
-  notes << QObject::tr("%1 frames at %2 fps").arg(f.files.size()).arg(rate);
-  if (f.missingCount)
-    notes << QObject::tr("%1 frame number(s) missing between %2 and %3: the frames around them are blended")
-                 .arg(f.missingCount).arg(f.frames.front()).arg(f.frames.back());
-  emit posesChanged();
+  if (notes) {
+    *notes << QObject::tr("%1 frames at %2 fps").arg(f.files.size()).arg(rate);
+    if (f.missingCount)
+      *notes << QObject::tr("%1 frame number(s) missing between %2 and %3: the frames around them are blended")
+                    .arg(f.missingCount).arg(f.frames.front()).arg(f.frames.back());
+  }
+  return a;
+}
+
+}  // namespace
+
+Project::BaseRead Project::readBase(const QString& path, const QString& shapesDir) {
+  BaseRead r;
+  auto model = std::make_shared<ft::BaseModel>(ft::loadBase(path.toStdString(), shapesDir.toStdString()));
+  // The base glTF's own weight animations are there from the start.
+  const std::vector<std::string> names = namesOf(*model, model->poses.size());
+  for (const auto& seq : model->sequences) {
+    if (!seq.weightDriven() || seq.times.empty()) continue;
+    Animation a;
+    a.name = uniqueName(r.animations, seq.name.empty() ? QStringLiteral("animation") : QString::fromStdString(seq.name));
+    a.kind = QStringLiteral("gltf");
+    a.keys = clipKeys(seq, names, {});
+    if (!a.keys.poses.empty()) r.animations.push_back(std::move(a));
+  }
+  r.model = std::move(model);
+  r.path = QFileInfo(path).absoluteFilePath();
+  r.shapesDir = shapesDir.isEmpty() ? QString() : QFileInfo(shapesDir).absoluteFilePath();
+  return r;
+}
+
+std::shared_ptr<const ft::Mesh> Project::readTarget(const QString& path) {
+  return std::make_shared<const ft::Mesh>(ft::readMesh(path.toStdString()));
+}
+
+std::shared_ptr<const Project::GroundTruth> Project::readGroundTruth(const QString& dir, const ft::Mesh& target) {
+  auto gt = std::make_shared<GroundTruth>();
+  gt->evalCase = ft::loadTruthFolder(dir.toStdString(), target.positions);
+  for (const auto& name : gt->evalCase.expressions) gt->shapes[name] = gt->evalCase.truth(name);
+  return gt;
+}
+
+Project::ObjSequenceRead Project::readObjSequence(const QString& dir, double fps,
+                                                  std::shared_ptr<const ft::BaseModel> base,
+                                                  std::shared_ptr<const ft::TransferSetup> setup,
+                                                  std::shared_ptr<const std::vector<ft::Points>> transferred) {
+  if (!base) throw ft::InputError(dir.toStdString(), "open a base before an OBJ sequence of it");
+  ObjSequenceRead r;
+  r.against = base;
+  auto model = std::make_shared<ft::BaseModel>(*base);
+  const size_t before = model->poses.size();
+  r.animation = objSequenceAnimation(dir, fps, *model, &r.notes);
+  // With a setup the new frames are transferred here too, off the UI thread.
+  if (setup && transferred && transferred->size() == before) {
+    auto poses = std::make_shared<std::vector<ft::Points>>(*transferred);
+    for (size_t k = before; k < model->poses.size(); ++k)
+      poses->push_back(setup->transferDisplacement(model->poses[k].displacement));
+    r.transferred = std::move(poses);
+  }
+  r.model = std::move(model);
+  return r;
+}
+
+std::shared_ptr<const Project::Contents> Project::readJson(const std::string& text, const QString& file,
+                                                           const QString& baseDir) {
+  const std::string f = file.toStdString();
+  auto c = std::make_shared<Contents>();
+  c->file = parseProjectFile(text, f);
+  c->points[0].fill(-1);
+  c->points[1].fill(-1);
+  const ProjectFile& pf = c->file;
+  try {
+    std::shared_ptr<ft::BaseModel> base;
+    const QString basePath = resolve(baseDir, pf.baseMesh);
+    if (!basePath.isEmpty()) {
+      BaseRead b = readBase(basePath, resolve(baseDir, pf.baseShapes));
+      base = std::make_shared<ft::BaseModel>(*b.model);
+      c->basePath = b.path;
+      c->shapesDir = b.shapesDir;
+      c->animations = std::move(b.animations);
+      c->keyPoseStart = int(base->poses.size());
+      if (!pf.baseLandmarks.empty()) c->points[0] = toPoints(ft::parseLandmarks(pf.baseLandmarks, f, base->neutral));
+    }
+    for (const auto& a : pf.baseAnimations) {
+      if (!base) throw ft::InputError(f, "base animations without a base mesh");
+      const QString path = resolve(baseDir, a.path);
+      Animation an = a.kind == "livelink"
+                         ? liveLinkAnimation(path, a.fps > 0 ? a.fps : 60, namesOf(*base, size_t(c->keyPoseStart)), nullptr)
+                         : objSequenceAnimation(path, a.fps, *base, nullptr);
+      an.name = uniqueName(c->animations, an.name);
+      c->animations.push_back(std::move(an));
+    }
+    c->base = std::move(base);
+    const QString targetPath = resolve(baseDir, pf.targetMesh);
+    if (!targetPath.isEmpty()) {
+      c->target = readTarget(targetPath);
+      c->targetPath = QFileInfo(targetPath).absoluteFilePath();
+      if (!pf.targetLandmarks.empty()) c->points[1] = toPoints(ft::parseLandmarks(pf.targetLandmarks, f, *c->target));
+      if (!pf.targetTruth.empty()) {
+        c->truthDir = QFileInfo(resolve(baseDir, pf.targetTruth)).absoluteFilePath();
+        c->truth = readGroundTruth(c->truthDir, *c->target);
+      }
+    }
+  } catch (const ft::InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ft::InputError(f, e.what());
+  }
+  return c;
+}
+
+std::shared_ptr<const Project::Contents> Project::readProjectFile(const QString& projectFile) {
+  const QString abs = QFileInfo(projectFile).absoluteFilePath();
+  return readJson(readText(abs).toStdString(), abs, QFileInfo(abs).absolutePath());
+}
+
+// === Adopting (UI thread)
+
+void Project::loadBase(const QString& path, const QString& shapesDir) { adoptBase(readBase(path, shapesDir)); }
+
+void Project::adoptBase(BaseRead b) {
+  base_ = std::move(b.model);
+  keyPoseStart_ = int(base_->poses.size());
+  animations_ = std::move(b.animations);
+  basePath_ = b.path;
+  shapesDir_ = b.shapesDir;
+  points_[0].fill(-1);
+  setup_.reset();
+  transferred_ = std::make_shared<std::vector<ft::Points>>();
+  emit baseChanged();
   emit animationsChanged();
-  if (setup_) emit setupChanged();
+  emit landmarksChanged(Model::Base);
+  emit setupChanged();
+  markEdited();
+}
+
+QStringList Project::importLiveLink(const QString& csv, double fps) {
+  if (!base_) throw ft::InputError(csv.toStdString(), "open a base before a Live Link take");
+  QStringList notes;
+  Animation a = liveLinkAnimation(csv, fps, namesOf(*base_, size_t(keyPoseStart_)), &notes);
+  a.name = uniqueName(animations_, a.name);
+  animations_.push_back(std::move(a));
+  emit animationsChanged();
   markEdited();
   return notes;
 }
 
-void Project::loadTarget(const QString& path) {
-  target_ = std::make_shared<ft::Mesh>(ft::readMesh(path.toStdString()));
+QStringList Project::importObjSequence(const QString& dir, double fps) {
+  return adoptObjSequence(readObjSequence(dir, fps, base_, setup_, transferred_));
+}
+
+QStringList Project::adoptObjSequence(ObjSequenceRead r) {
+  if (!base_ || r.against != base_)
+    throw ft::InputError(r.animation.source.toStdString(), "the base changed while the sequence was read: import it again");
+  const bool hadSetup = setup_ != nullptr;
+  base_ = std::move(r.model);
+  if (hadSetup && r.transferred) transferred_ = std::move(r.transferred);
+  r.animation.name = uniqueName(animations_, r.animation.name);
+  animations_.push_back(std::move(r.animation));
+  emit posesChanged();
+  emit animationsChanged();
+  if (hadSetup) emit setupChanged();
+  markEdited();
+  return r.notes;
+}
+
+void Project::loadTarget(const QString& path) { adoptTarget(readTarget(path), path); }
+
+void Project::adoptTarget(std::shared_ptr<const ft::Mesh> mesh, const QString& path) {
+  target_ = std::move(mesh);
   targetPath_ = QFileInfo(path).absoluteFilePath();
   points_[1].fill(-1);
   setup_.reset();
@@ -346,11 +473,11 @@ void Project::loadTarget(const QString& path) {
 
 void Project::loadGroundTruth(const QString& dir) {
   if (!target_) throw ft::InputError(dir.toStdString(), "open the target before its ground truth");
-  auto gt = std::make_shared<GroundTruth>();
-  gt->evalCase = ft::loadTruthFolder(dir.toStdString(), target_->positions);
-  // All read now, so a bad file is reported on loading, not on some later preview.
-  for (const auto& name : gt->evalCase.expressions) gt->shapes[name] = gt->evalCase.truth(name);
-  truth_ = std::move(gt);
+  adoptGroundTruth(readGroundTruth(dir, *target_), dir);
+}
+
+void Project::adoptGroundTruth(std::shared_ptr<const GroundTruth> truth, const QString& dir) {
+  truth_ = std::move(truth);
   truthDir_ = QFileInfo(dir).absoluteFilePath();
   emit groundTruthChanged();
   markEdited();
@@ -484,40 +611,43 @@ std::string Project::toJson(const QString& relativeTo) const {
 }
 
 void Project::fromJson(const std::string& text, const QString& file, const QString& baseDir) {
-  const std::string f = file.toStdString();
-  // Parsed in full before anything is cleared: a broken file leaves the document as it was.
-  const ProjectFile pf = parseProjectFile(text, f);
-  try {
-    clear();
-    const QString basePath = resolve(baseDir, pf.baseMesh);
-    if (!basePath.isEmpty()) loadBase(basePath, resolve(baseDir, pf.baseShapes));
-    const QString targetPath = resolve(baseDir, pf.targetMesh);
-    if (!targetPath.isEmpty()) loadTarget(targetPath);
-    if (base_ && !pf.baseLandmarks.empty())
-      setPoints(Model::Base, toPoints(ft::parseLandmarks(pf.baseLandmarks, f, base_->neutral)));
-    for (const auto& a : pf.baseAnimations) {
-      if (!base_) throw ft::InputError(f, "base animations without a base mesh");
-      const QString path = resolve(baseDir, a.path);
-      if (a.kind == "livelink") importLiveLink(path, a.fps);
-      else importObjSequence(path, a.fps);
-    }
-    if (target_ && !pf.targetLandmarks.empty())
-      setPoints(Model::Target, toPoints(ft::parseLandmarks(pf.targetLandmarks, f, *target_)));
-    if (target_ && !pf.targetTruth.empty()) loadGroundTruth(resolve(baseDir, pf.targetTruth));
-    if (pf.settings) setSettings(*pf.settings);
-    if (pf.timeline) setTimeline(*pf.timeline);
-  } catch (const ft::InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw ft::InputError(f, e.what());
-  }
+  adopt(*readJson(text, file, baseDir), QString());
+}
+
+void Project::adopt(const Contents& c, const QString& projectFile) {
+  projectFile_ = projectFile;
+  basePath_ = c.basePath;
+  shapesDir_ = c.shapesDir;
+  targetPath_ = c.targetPath;
+  truthDir_ = c.truthDir;
+  base_ = c.base;
+  keyPoseStart_ = c.keyPoseStart;
+  animations_ = c.animations;
+  target_ = c.target;
+  points_[0] = c.points[0];
+  points_[1] = c.points[1];
+  truth_ = c.truth;
+  settings_ = c.file.settings ? *c.file.settings : ft::Settings{};
+  timeline_ = c.file.timeline ? *c.file.timeline : ft::Timeline{};
+  setup_.reset();
+  transferred_ = std::make_shared<std::vector<ft::Points>>();
   undo_.clear();
+  // Everything is in place before anyone hears of it.
+  emit baseChanged();
+  emit animationsChanged();
+  emit targetChanged();
+  emit landmarksChanged(Model::Base);
+  emit landmarksChanged(Model::Target);
+  emit settingsChanged();
+  emit timelineChanged();
+  emit setupChanged();
+  emit groundTruthChanged();
+  markEdited();
 }
 
 void Project::open(const QString& projectFile) {
   const QString abs = QFileInfo(projectFile).absoluteFilePath();
-  fromJson(readText(abs).toStdString(), abs, QFileInfo(abs).absolutePath());
-  projectFile_ = abs;
+  adopt(*readProjectFile(abs), abs);
   setModified(false);
 }
 

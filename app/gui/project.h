@@ -9,6 +9,7 @@
 #include "facetransfer/mesh.h"
 #include "facetransfer/timeline.h"
 #include "facetransfer/transfer.h"
+#include "project_file.h"
 
 #include <QObject>
 #include <QString>
@@ -98,6 +99,58 @@ public:
   QStringList importObjSequence(const QString& dir, double fps = 0);
   static constexpr int kMaxObjSequenceFrames = 1000;
 
+  // === Reading apart from adopting. The read* functions only read files
+  // and build data; they touch no document, so a worker may run them while
+  // the window stays live. The adopt* members then take the result on the
+  // UI thread and announce it. load*, open and import* do both in a row.
+  struct GroundTruth {
+    ft::EvalCase evalCase;
+    std::map<std::string, ft::Points> shapes;
+  };
+  struct BaseRead {
+    std::shared_ptr<const ft::BaseModel> model;
+    QString path, shapesDir;             ///< absolute
+    std::vector<Animation> animations;  ///< the glTF's own
+  };
+  static BaseRead readBase(const QString& path, const QString& shapesDir);
+  void adoptBase(BaseRead base);
+  static std::shared_ptr<const ft::Mesh> readTarget(const QString& path);
+  void adoptTarget(std::shared_ptr<const ft::Mesh> mesh, const QString& path);
+  /// The whole truth folder, every shape read (a bad file fails here, not
+  /// at some later preview). \throw ft::InputError naming the file.
+  static std::shared_ptr<const GroundTruth> readGroundTruth(const QString& dir, const ft::Mesh& target);
+  void adoptGroundTruth(std::shared_ptr<const GroundTruth> truth, const QString& dir);
+  /// An OBJ sequence read against `base`: the base with the frames added as
+  /// key poses, and with a setup, those transferred too (appended to `transferred`).
+  struct ObjSequenceRead {
+    std::shared_ptr<const ft::BaseModel> against, model;
+    std::shared_ptr<const std::vector<ft::Points>> transferred;  ///< null without a setup
+    Animation animation;
+    QStringList notes;
+  };
+  static ObjSequenceRead readObjSequence(const QString& dir, double fps, std::shared_ptr<const ft::BaseModel> base,
+                                         std::shared_ptr<const ft::TransferSetup> setup,
+                                         std::shared_ptr<const std::vector<ft::Points>> transferred);
+  /// \throw ft::InputError if the base is not the one it was read against.
+  QStringList adoptObjSequence(ObjSequenceRead read);
+  /// Everything a project file names. Parsed and read in full before any
+  /// of it is adopted: a broken file leaves the document as it was.
+  struct Contents {
+    ProjectFile file;
+    QString basePath, shapesDir, targetPath, truthDir;
+    std::shared_ptr<const ft::BaseModel> base;
+    int keyPoseStart = 0;
+    std::vector<Animation> animations;
+    std::shared_ptr<const ft::Mesh> target;
+    PointArray points[2];
+    std::shared_ptr<const GroundTruth> truth;
+  };
+  /// Relative paths resolve against `baseDir`; `file` names the text in messages.
+  static std::shared_ptr<const Contents> readJson(const std::string& text, const QString& file, const QString& baseDir);
+  static std::shared_ptr<const Contents> readProjectFile(const QString& projectFile);
+  /// Replaces the document by `c`; projectFile() becomes `projectFile`.
+  void adopt(const Contents& c, const QString& projectFile);
+
   // === Landmarks (use SetPointCommand for user edits)
   const PointArray& points(Model m) const { return points_[int(m)]; }
   void setPoint(Model m, int p, int vertex);
@@ -123,6 +176,7 @@ public:
   /// Replaces the timeline (use TimelineCommand for user edits).
   void setTimeline(const ft::Timeline& t);
   const ft::TransferSetup* setup() const { return setup_.get(); }
+  std::shared_ptr<const ft::TransferSetup> setupShared() const { return setup_; }
   /// Target displacements of every base pose (empty until a setup exists).
   const std::vector<ft::Points>& transferredPoses() const { return *transferred_; }
   /// The same, shared: an export on a worker keeps them while the document moves on.
@@ -150,12 +204,6 @@ signals:
 
 private:
   void markEdited();
-  QString uniqueAnimationName(const QString& wanted) const;
-
-  struct GroundTruth {
-    ft::EvalCase evalCase;
-    std::map<std::string, ft::Points> shapes;
-  };
 
   QString projectFile_, basePath_, shapesDir_, targetPath_, truthDir_;
   std::shared_ptr<const GroundTruth> truth_;

@@ -86,6 +86,7 @@ private slots:
   void recentFilesMenu();
   void unsavedChangesPrompt();
   void projectRoundTrip();
+  void openingReadsOnAWorker();
   void autosaveRecovery();
   void autosaveSurvivesKill9();
   void sideBySideImage();
@@ -1087,6 +1088,44 @@ void GuiTest::unsavedChangesPrompt() {
   QVERIFY(m.project()->isModified());
   m.setPromptsEnabled(false);
   m.project()->setModified(false);
+}
+
+void GuiTest::openingReadsOnAWorker() {
+  // While the meshes are read the event loop runs on (a 2 ms timer keeps
+  // firing) and the document is untouched; it changes in one step at the end.
+  MainWindow m;
+  m.setPromptsEnabled(false);
+  int ticks = 0, ticksWithBase = 0;
+  QTimer beat;
+  beat.setInterval(2);
+  QObject::connect(&beat, &QTimer::timeout, [&] {
+    ++ticks;
+    ticksWithBase += m.project()->base() != nullptr;
+  });
+  beat.start();
+  QVERIFY(m.openProject(QStringLiteral(FT_SOURCE_DIR "/data/demo.ftproj")));
+  beat.stop();
+  QVERIFY2(ticks > 0, "the event loop stood still while the project was read");
+  QCOMPARE(ticksWithBase, 0);
+  QVERIFY(m.project()->base() && m.project()->target());
+  QVERIFY(!m.project()->isModified());
+  // A project that fails half way (its target is missing) changes nothing.
+  const QString broken = tmp_.filePath("broken/p.ftproj");
+  QDir().mkpath(tmp_.filePath("broken"));
+  nlohmann::json j = nlohmann::json::parse(readAll(QStringLiteral(FT_SOURCE_DIR "/data/demo.ftproj")).toStdString());
+  j["base"]["mesh"] = (QStringLiteral(FT_SOURCE_DIR "/data/") + QString::fromStdString(j["base"]["mesh"].get<std::string>())).toStdString();
+  j["base"]["shapes"] = (QStringLiteral(FT_SOURCE_DIR "/data/") + QString::fromStdString(j["base"]["shapes"].get<std::string>())).toStdString();
+  j["target"]["mesh"] = "nowhere.obj";
+  {
+    QFile f(broken);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(QByteArray::fromStdString(j.dump()));
+  }
+  const ft::BaseModel* before = m.project()->base();
+  QVERIFY(!m.openProject(broken));
+  QVERIFY2(m.statusBar()->currentMessage().contains(QStringLiteral("nowhere.obj")), qPrintable(m.statusBar()->currentMessage()));
+  QCOMPARE(m.project()->base(), before);
+  QCOMPARE(QFileInfo(m.project()->projectFile()).fileName(), QStringLiteral("demo.ftproj"));
 }
 
 void GuiTest::projectRoundTrip() {
