@@ -32,12 +32,14 @@ unset(ENV{SOURCE_DATE_EPOCH})
 find_program(GZIP_EXECUTABLE gzip REQUIRED)
 set(FT_GENERATED)
 
-# --- Shared data: the demo (a project, its meshes and a timeline) and the
+# --- Shared data: the demo (a project, its meshes, a timeline and a Live Link
+# take to import as a base animation) and the
 # landmark reference picture. The app draws the picture from its qrc; the
 # copy on disk is for users who want to print it.
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/data/demo DESTINATION ${CMAKE_INSTALL_DATADIR}/facetransfer
   PATTERN .gitattributes EXCLUDE)
 install(FILES ${CMAKE_SOURCE_DIR}/data/demo.ftproj ${CMAKE_SOURCE_DIR}/data/demo-timeline.json
+              ${CMAKE_SOURCE_DIR}/data/demo-take.csv
               ${CMAKE_SOURCE_DIR}/resources/landmarks_reference.svg
   DESTINATION ${CMAKE_INSTALL_DATADIR}/facetransfer)
 

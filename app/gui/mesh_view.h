@@ -65,8 +65,8 @@ public:
   void requestRender();
   bool renderPending() const { return renderPending_; }
   /// True when OpenGL is a software rasterizer (llvmpipe, softpipe, swrast).
-  /// The views then render without multisampling, which costs llvmpipe
-  /// about three times the render time; FACETRANSFER_MSAA=N overrides.
+  /// The views then render without multisampling (it made llvmpipe's
+  /// renders two to three times slower); FACETRANSFER_MSAA=N overrides.
   static bool softwareOpenGL();
 
   /// The vertex nearest to the surface point under widget pixel `pos`, -1 if none.

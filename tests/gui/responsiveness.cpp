@@ -27,6 +27,7 @@
 #include <QEventLoop>
 #include <QFile>
 #include <QLineEdit>
+#include <QMessageBox>
 #include <QMouseEvent>
 #include <QPushButton>
 #include <QSlider>
@@ -276,6 +277,19 @@ int main(int argc, char** argv) {
 
   ftgui::MainWindow w;
   w.setPromptsEnabled(false);
+  // A message box (an export error, say) would wait for a click forever:
+  // report it and close it, and the run fails.
+  bool dialogSeen = false;
+  QTimer watchdog;
+  watchdog.setInterval(200);
+  QObject::connect(&watchdog, &QTimer::timeout, [&] {
+    if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+      std::fprintf(stderr, "unexpected dialog: %s\n", qPrintable(box->text()));
+      dialogSeen = true;
+      box->reject();
+    }
+  });
+  watchdog.start();
   w.setGeometry(0, 0, 1600, 900);
   w.show();
   waitMs(500);
@@ -310,23 +324,23 @@ int main(int argc, char** argv) {
   }
 
   // Where a preview step's time goes, each part alone (median of 5).
+  auto median = [](const std::function<void(int)>& f) {
+    std::vector<double> ms;
+    for (int k = 0; k < 5; ++k) {
+      QElapsedTimer t;
+      t.start();
+      f(k);
+      ms.push_back(t.nsecsElapsed() * 1e-6);
+    }
+    std::sort(ms.begin(), ms.end());
+    return ms[2];
+  };
   {
     ftgui::MeshView* tv = w.view(ftgui::Model::Target);
     ftgui::MeshView* bv = w.view(ftgui::Model::Base);
     const ft::Points neutral = w.project()->target()->positions;
     ft::Points moved = neutral;
     for (auto& p : moved) p *= 1.001;
-    auto median = [](const std::function<void(int)>& f) {
-      std::vector<double> ms;
-      for (int k = 0; k < 5; ++k) {
-        QElapsedTimer t;
-        t.start();
-        f(k);
-        ms.push_back(t.nsecsElapsed() * 1e-6);
-      }
-      std::sort(ms.begin(), ms.end());
-      return ms[2];
-    };
     ft::Points out;
     const auto names = w.project()->poseNames();
     const auto weights = w.project()->timeline().weightsAt(1.0, names);
@@ -341,9 +355,29 @@ int main(int argc, char** argv) {
     std::printf("  render (base view)              %8.1f ms\n", median([&](int) { bv->render(); }));
     std::printf("  multisamples                    %8d\n", tv->renderWindow()->GetMultiSamples());
     std::printf("  pickVertex (target, built)      %8.1f ms\n", median([&](int) { tv->pickVertex(QPoint(tv->width() / 2, tv->height() / 2)); }));
-    std::fflush(stdout);
   }
   if (args.contains("--breakdown")) {
+    // Showing a new mesh, and opening in its two halves (these replace
+    // what the window shows: last).
+    ftgui::MeshView* tv = w.view(ftgui::Model::Target);
+    const ft::Mesh* mesh = w.project()->target();
+    std::printf("  setMesh (target)                %8.1f ms\n", median([&](int) { tv->setMesh(mesh); }));
+    std::printf("  setMesh + first render          %8.1f ms\n", median([&](int) {
+      tv->setMesh(mesh);
+      tv->render();
+    }));
+    std::printf("  triangulate (target)            %8.1f ms\n", median([&](int) { (void)ft::triangulate(*mesh); }));
+    std::printf("  vertexNormals (target)          %8.1f ms\n", median([&](int) {
+      (void)ft::vertexNormals(mesh->positions, ft::triangulate(*mesh).tris);
+    }));
+    std::shared_ptr<const ftgui::Project::Contents> contents;
+    std::printf("  read the project (worker part)  %8.1f ms\n", median([&](int) { contents = ftgui::Project::readProjectFile(projectFile); }));
+    std::printf("  adopt it (UI part)              %8.1f ms\n", median([&](int) { w.project()->adopt(*contents, projectFile); }));
+    std::printf("  adopt + its renders             %8.1f ms\n", median([&](int) {
+      w.project()->adopt(*contents, projectFile);
+      QCoreApplication::processEvents();
+    }));
+    std::fflush(stdout);
     w.project()->setModified(false);
     return 0;
   }
@@ -409,5 +443,5 @@ int main(int argc, char** argv) {
   exportWith(2, QDir(exports).filePath("poses"), QStringLiteral("one OBJ per pose"));
 
   w.project()->setModified(false);
-  return 0;
+  return dialogSeen ? 1 : 0;
 }
