@@ -14,6 +14,7 @@ add_library(facetransfer_core STATIC
   src/normalize.cpp
   src/obj_io.cpp
   src/obj_sequence.cpp
+  src/opening_sides.cpp
   src/parallel.cpp
   src/point_cache.cpp
   src/progress.cpp

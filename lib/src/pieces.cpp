@@ -11,6 +11,13 @@
 
 namespace ft {
 
+std::vector<std::array<int, 3>> welded(const std::vector<std::array<int, 3>>& tris, const std::vector<int>& rep) {
+  std::vector<std::array<int, 3>> w(tris.size());
+  for (size_t t = 0; t < tris.size(); ++t)
+    for (int k = 0; k < 3; ++k) w[t][static_cast<size_t>(k)] = rep[static_cast<size_t>(tris[t][static_cast<size_t>(k)])];
+  return w;
+}
+
 namespace {
 
 int findRoot(std::vector<int>& parent, int v) {
@@ -21,12 +28,6 @@ int findRoot(std::vector<int>& parent, int v) {
   return v;
 }
 
-std::vector<std::array<int, 3>> welded(const std::vector<std::array<int, 3>>& tris, const std::vector<int>& rep) {
-  std::vector<std::array<int, 3>> w(tris.size());
-  for (size_t t = 0; t < tris.size(); ++t)
-    for (int k = 0; k < 3; ++k) w[t][static_cast<size_t>(k)] = rep[static_cast<size_t>(tris[t][static_cast<size_t>(k)])];
-  return w;
-}
 
 // A rigid motion x -> R (x - from) + to.
 struct Rigid {

@@ -40,6 +40,9 @@ struct PieceSplit {
 PieceSplit splitPieces(const Points& positions, const std::vector<std::array<int, 3>>& tris,
                        const std::vector<int>& keyPoints, bool weldCopies = true);
 
+/// The triangles with each vertex replaced by its representative.
+std::vector<std::array<int, 3>> welded(const std::vector<std::array<int, 3>>& tris, const std::vector<int>& representative);
+
 /// The triangles of the face pieces only.
 std::vector<std::array<int, 3>> faceTriangles(const PieceSplit& s, const std::vector<std::array<int, 3>>& tris);
 

@@ -26,22 +26,6 @@
 
 namespace ft {
 
-std::vector<signed char> seamSides(const Regions& regions) {
-  std::vector<signed char> s(regions.label.size(), NoSide);
-  for (size_t v = 0; v < s.size(); ++v) {
-    switch (regions.label[v]) {
-      case lm::UpperLip: s[v] = UpperLipSide; break;
-      case lm::LowerLip: s[v] = LowerLipSide; break;
-      case lm::UpperRightEyelid: s[v] = UpperRightLidSide; break;
-      case lm::LowerRightEyelid: s[v] = LowerRightLidSide; break;
-      case lm::UpperLeftEyelid: s[v] = UpperLeftLidSide; break;
-      case lm::LowerLeftEyelid: s[v] = LowerLeftLidSide; break;
-      default: break;
-    }
-  }
-  return s;
-}
-
 namespace {
 
 using SpMat = Eigen::SparseMatrix<double>;

@@ -32,38 +32,21 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   const PieceSplit targetPieces = targetSplit.get();
   const std::vector<std::array<int, 3>> baseFace = faceTriangles(basePieces, bt.tris);
   const std::vector<std::array<int, 3>> targetFace = faceTriangles(targetPieces, tt.tris);
-  // Seam sides only near the openings (within 2% of the face length, 3 mm
-  // on ICT): the lips and lids are close there, and only there. Farther out
-  // the sides, which come from the landmarks' regions, do more harm than
-  // good: a lid landmark placed 3 mm off bends its region around the eye
-  // corner and forbids the right matches there. Measured with
-  // facetransfer_accuracy: the same E_rel on the plain cases, and blinks
-  // with landmarks 3 mm off at most 0.166 instead of 0.187 (seeds 1, 4, 5).
-  auto nearOpenings = [&](std::vector<signed char> sides, const Points& x, const std::vector<int>& keys,
-                          const std::vector<std::array<int, 3>>& tris) {
+  // Seam sides within 2% of the face length of the openings (3 mm on ICT):
+  // the lips and lids are close there, and only there.
+  auto sides = [&](const Points& x, const std::vector<std::array<int, 3>>& face, const PieceSplit& pieces,
+                   const std::vector<int>& keys) {
     const double reach = 0.02 * (x[static_cast<size_t>(keys[kForehead])] - x[static_cast<size_t>(keys[kChin])]).norm();
-    const std::vector<char> boundary = boundaryVertices(x.size(), tris);
-    Points pts;
-    std::vector<int> ids;
-    for (size_t v = 0; v < x.size(); ++v)
-      if (boundary[v]) pts.push_back(x[v]), ids.push_back(static_cast<int>(v));
-    if (pts.empty()) return sides;
-    const PointTree tree(pts, ids);
-    for (size_t v = 0; v < x.size(); ++v) {
-      int id;
-      double d2;
-      if (sides[v] != NoSide && tree.nearest(x[v], 1, &id, &d2) == 1 && d2 > reach * reach) sides[v] = NoSide;
-    }
-    return sides;
+    return openingSides(x, face, pieces.representative, keys, reach);
   };
   RegistrationInput b, t;
   b.positions = &baseCommon_;
   b.tris = &baseFace;
-  b.sides = nearOpenings(seamSides(baseRegions_), baseCommon_, baseKeyPoints_, baseFace);
+  b.sides = sides(baseCommon_, baseFace, basePieces, baseKeyPoints_);
   b.keyPoints = baseKeyPoints_;
   t.positions = &targetCommon_;
   t.tris = &targetFace;
-  t.sides = nearOpenings(seamSides(targetRegions_), targetCommon_, targetKeyPoints_, targetFace);
+  t.sides = sides(targetCommon_, targetFace, targetPieces, targetKeyPoints_);
   t.keyPoints = targetKeyPoints_;
   const ProgressFn inner = [&](const std::string& stage, double f) {
     report(pf, stage, 0.2 + 0.8 * f);

@@ -61,13 +61,67 @@ Settings registration() {
 
 }  // namespace
 
-TEST(SeamSides, LipAndLidRegionsGetOppositeSides) {
-  Regions r;
-  r.label = {lm::UpperLip, lm::LowerLip, lm::UpperRightEyelid, lm::LowerRightEyelid, lm::UpperLeftEyelid,
-             lm::LowerLeftEyelid, lm::NoseTip, -1};
-  const auto s = seamSides(r);
-  EXPECT_EQ(s, (std::vector<signed char>{UpperLipSide, LowerLipSide, UpperRightLidSide, LowerRightLidSide,
-                                         UpperLeftLidSide, LowerLeftLidSide, NoSide, NoSide}));
+namespace {
+
+std::vector<int> keyPoints(const Landmarks& l) {
+  std::vector<int> k(l.vertex.begin(), l.vertex.end());
+  k.push_back(l.forehead);
+  k.push_back(l.chin);
+  return k;
+}
+
+std::vector<int> identity(size_t n) {
+  std::vector<int> r(n);
+  for (size_t i = 0; i < n; ++i) r[i] = static_cast<int>(i);
+  return r;
+}
+
+}  // namespace
+
+TEST(OpeningSides, TheMouthsRimsGetOppositeSidesUpToTheReach) {
+  const int nx = 30, ny = 36;
+  Landmarks l;
+  const Mesh m = test::slitFace(nx, ny, &l);
+  const Triangulation t = triangulate(m);
+  const double reach = 0.05;  // a grid step is 0.033 across and 0.033 up
+  const auto s = openingSides(m.positions, t.tris, identity(m.vertexCount()), keyPoints(l), reach);
+  const int row = static_cast<int>(std::lround(0.4 / 1.2 * ny)), mid = nx / 2;
+  auto at = [&](int i, int j) { return static_cast<size_t>(j * (nx + 1) + i); };
+  EXPECT_EQ(s[at(mid, row)], UpperLipSide);
+  EXPECT_EQ(s[at(mid, row + 1)], UpperLipSide);
+  EXPECT_EQ(s[at(mid, row - 1)], LowerLipSide);
+  EXPECT_EQ(s[at(mid, row + 3)], NoSide);
+  EXPECT_EQ(s[at(mid, row - 3)], NoSide);
+  EXPECT_EQ(s[at(2, 2)], NoSide);
+  // Every lower copy of the slit (appended after the grid) is on the lower lip.
+  for (size_t v = static_cast<size_t>((nx + 1) * (ny + 1)); v < m.vertexCount(); ++v) EXPECT_EQ(s[v], LowerLipSide) << v;
+  // The sheet has no eye openings: its outer border is too far from the lids.
+  EXPECT_EQ(std::count(s.begin(), s.end(), UpperRightLidSide) + std::count(s.begin(), s.end(), LowerLeftLidSide), 0);
+}
+
+TEST(OpeningSides, MovingTheLandmarksChangesNothing) {
+  const int nx = 30, ny = 36;
+  Landmarks l;
+  const Mesh m = test::slitFace(nx, ny, &l);
+  const Triangulation t = triangulate(m);
+  const auto rep = identity(m.vertexCount());
+  const auto before = openingSides(m.positions, t.tris, rep, keyPoints(l), 0.05);
+  // The lips' landmarks two grid steps off the slit, the chin and forehead
+  // moved too (as 3 mm would be on a real face).
+  const int row = static_cast<int>(std::lround(0.4 / 1.2 * ny)), mid = nx / 2;
+  Landmarks moved = l;
+  moved.vertex[lm::UpperLip] = (row + 2) * (nx + 1) + mid + 2;
+  moved.vertex[lm::LowerLip] = (row - 2) * (nx + 1) + mid - 1;
+  moved.forehead += 1;
+  moved.chin += (nx + 1);
+  EXPECT_EQ(openingSides(m.positions, t.tris, rep, keyPoints(moved), 0.05), before);
+  // Chin and forehead swapped: the face is upside down, and so are the lips.
+  std::swap(moved.forehead, moved.chin);
+  const auto flipped = openingSides(m.positions, t.tris, rep, keyPoints(moved), 0.05);
+  for (size_t v = 0; v < before.size(); ++v)
+    if (before[v] == UpperLipSide) {
+      EXPECT_EQ(flipped[v], LowerLipSide) << v;
+    }
 }
 
 TEST(ShapeAwareMotion, SameSizeFacesKeepTheBaseMotionInTheirUnits) {

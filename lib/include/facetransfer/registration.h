@@ -23,9 +23,18 @@ enum SeamSide : signed char {
 };
 constexpr int kSeamSideCount = 7;
 
-/// Seam sides from the geodesic regions of the 14 landmarks: the openings are
-/// boundaries, so the lip and lid regions split exactly at them.
-std::vector<signed char> seamSides(const Regions& regions);
+/// Seam sides from the mouth and eye openings' boundary loops. Each loop is
+/// the one nearest the midpoint of its two landmarks (the lips' centres, one
+/// eye's upper and lower lid), within 12% of the face length; its corners, its
+/// two vertices farthest apart, cut it into an upper rim and a lower rim
+/// (upper: the higher along chin -> forehead). A vertex within `reach` of a
+/// rim along the surface takes that rim's side; others get NoSide. The
+/// landmarks only name the openings, so moving them a few mm changes nothing.
+/// `tris` may hold copies of a vertex (UV seams): `representative` maps each
+/// vertex to the copy it is welded to, and copies get the same side.
+std::vector<signed char> openingSides(const Points& positions, const std::vector<std::array<int, 3>>& tris,
+                                      const std::vector<int>& representative, const std::vector<int>& keyPoints,
+                                      double reach);
 
 struct RegistrationParams {
   /// Iterations of the first, global affine fit.

@@ -1,0 +1,186 @@
+// Seams stay seams (issue 7, step 2): the sides of the mouth and eye
+// openings, taken from the openings' own boundary loops.
+//
+// The first version took the sides from the landmarks' geodesic regions. A
+// lid landmark placed 3 mm off then bent its region around the eye corner,
+// and the fit was forbidden the right matches there (blinks with such
+// landmarks reached E_rel 0.17; with no sides at all, 0.16). The rims of an
+// opening are a property of the mesh: the loop's two corners, its two points
+// farthest apart, cut it into an upper and a lower rim, and the landmarks only
+// say which loop is the mouth and which an eye.
+#include "facetransfer/registration.h"
+
+#include "facetransfer/landmarks.h"
+#include "pieces.h"
+
+#include <algorithm>
+#include <functional>
+#include <limits>
+#include <map>
+#include <queue>
+
+namespace ft {
+namespace {
+
+// Key points: the 14 landmarks, then the forehead and chin scale points.
+constexpr size_t kForehead = 14, kChin = 15;
+
+// The vertices of each boundary loop, with the boundary edges between them.
+struct BoundaryLoops {
+  std::vector<std::vector<int>> loops;
+  std::vector<std::vector<int>> next;  ///< per vertex: its boundary neighbours (empty off the boundary)
+};
+
+BoundaryLoops boundaryLoops(size_t n, const std::vector<std::array<int, 3>>& tris) {
+  std::map<std::pair<int, int>, int> uses;
+  for (const auto& t : tris)
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[static_cast<size_t>(k)], b = t[static_cast<size_t>((k + 1) % 3)];
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  BoundaryLoops out;
+  out.next.resize(n);
+  for (const auto& [e, count] : uses)
+    if (count == 1) {
+      out.next[static_cast<size_t>(e.first)].push_back(e.second);
+      out.next[static_cast<size_t>(e.second)].push_back(e.first);
+    }
+  std::vector<char> seen(n, 0);
+  for (size_t v = 0; v < n; ++v) {
+    if (seen[v] || out.next[v].empty()) continue;
+    std::vector<int> loop, stack{static_cast<int>(v)};
+    seen[v] = 1;
+    while (!stack.empty()) {
+      const int u = stack.back();
+      stack.pop_back();
+      loop.push_back(u);
+      for (int w : out.next[static_cast<size_t>(u)])
+        if (!seen[static_cast<size_t>(w)]) seen[static_cast<size_t>(w)] = 1, stack.push_back(w);
+    }
+    out.loops.push_back(std::move(loop));
+  }
+  return out;
+}
+
+// The loop nearest to `p`, or -1 when none comes within `limit`.
+int nearestLoop(const BoundaryLoops& b, const Points& x, const Vec3& p, double limit, const std::vector<char>& taken) {
+  int best = -1;
+  double bestD = limit;
+  for (size_t l = 0; l < b.loops.size(); ++l) {
+    if (taken[l]) continue;
+    for (int v : b.loops[l]) {
+      const double d = (x[static_cast<size_t>(v)] - p).norm();
+      if (d < bestD) bestD = d, best = static_cast<int>(l);
+    }
+  }
+  return best;
+}
+
+// The two rims of a loop between its corners, upper first; empty when the
+// loop does not split into exactly two rims (a loop that touches itself).
+std::array<std::vector<int>, 2> rims(const BoundaryLoops& b, const std::vector<int>& loop, const Points& x,
+                                     const Vec3& up) {
+  size_t ca = 0, cb = 0;
+  double far = -1;
+  for (size_t i = 0; i < loop.size(); ++i)
+    for (size_t j = i + 1; j < loop.size(); ++j) {
+      const double d = (x[static_cast<size_t>(loop[i])] - x[static_cast<size_t>(loop[j])]).squaredNorm();
+      if (d > far) far = d, ca = i, cb = j;
+    }
+  const int cornerA = loop[ca], cornerB = loop[cb];
+  std::vector<std::vector<int>> parts;
+  std::map<int, char> seen;
+  for (int v : loop) seen[v] = (v == cornerA || v == cornerB);
+  for (int v : loop) {
+    if (seen[v]) continue;
+    std::vector<int> part, stack{v};
+    seen[v] = 1;
+    while (!stack.empty()) {
+      const int u = stack.back();
+      stack.pop_back();
+      part.push_back(u);
+      for (int w : b.next[static_cast<size_t>(u)]) {
+        auto it = seen.find(w);
+        if (it != seen.end() && !it->second) it->second = 1, stack.push_back(w);
+      }
+    }
+    parts.push_back(std::move(part));
+  }
+  if (parts.size() != 2) return {};
+  auto height = [&](const std::vector<int>& part) {
+    double h = 0;
+    for (int v : part) h += x[static_cast<size_t>(v)].dot(up);
+    return h / static_cast<double>(part.size());
+  };
+  if (height(parts[0]) < height(parts[1])) std::swap(parts[0], parts[1]);
+  return {parts[0], parts[1]};
+}
+
+}  // namespace
+
+std::vector<signed char> openingSides(const Points& x, const std::vector<std::array<int, 3>>& tris,
+                                      const std::vector<int>& representative, const std::vector<int>& keyPoints,
+                                      double reach) {
+  const size_t n = x.size();
+  std::vector<signed char> side(n, NoSide);
+  if (keyPoints.size() <= kChin) return side;
+  const std::vector<std::array<int, 3>> wt = welded(tris, representative);
+  const BoundaryLoops b = boundaryLoops(n, wt);
+  const auto at = [&](int k) { return x[static_cast<size_t>(keyPoints[static_cast<size_t>(k)])]; };
+  const Vec3 upVec = at(kForehead) - at(kChin);
+  const double faceLength = upVec.norm();
+  if (!(faceLength > 0)) return side;
+  const Vec3 up = upVec / faceLength;
+
+  // Each opening by the midpoint of its two landmarks: the lips' centres, or
+  // one eye's upper and lower lid. It must be within 12% of the face length
+  // of the loop (a face whose eyes are closed, without holes, has no eye
+  // loop); on the ICT faces the mouth's is 7%, the eyes' 4 to 5% away.
+  struct Opening {
+    int upper, lower;
+    signed char upperSide, lowerSide;
+  };
+  const Opening openings[] = {{lm::UpperLip, lm::LowerLip, UpperLipSide, LowerLipSide},
+                              {lm::UpperRightEyelid, lm::LowerRightEyelid, UpperRightLidSide, LowerRightLidSide},
+                              {lm::UpperLeftEyelid, lm::LowerLeftEyelid, UpperLeftLidSide, LowerLeftLidSide}};
+  std::vector<char> taken(b.loops.size(), 0);
+  std::vector<int> sources;
+  for (const Opening& o : openings) {
+    const int l = nearestLoop(b, x, 0.5 * (at(o.upper) + at(o.lower)), 0.12 * faceLength, taken);
+    if (l < 0) continue;
+    taken[static_cast<size_t>(l)] = 1;
+    const auto rim = rims(b, b.loops[static_cast<size_t>(l)], x, up);
+    for (int r = 0; r < 2; ++r)
+      for (int v : rim[static_cast<size_t>(r)]) {
+        side[static_cast<size_t>(v)] = r == 0 ? o.upperSide : o.lowerSide;
+        sources.push_back(v);
+      }
+  }
+
+  // Every vertex within `reach` of a rim along the surface takes the side of
+  // the nearest one. Distances along edges never cross an opening, so the
+  // upper lip is reached from the upper rim first however close the lower is.
+  const Adjacency adj = vertexAdjacency(n, wt);
+  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  for (int v : sources) dist[static_cast<size_t>(v)] = 0, queue.emplace(0.0, v);
+  while (!queue.empty()) {
+    const auto [d, v] = queue.top();
+    queue.pop();
+    if (d > dist[static_cast<size_t>(v)]) continue;
+    for (int k = adj.start[static_cast<size_t>(v)]; k < adj.start[static_cast<size_t>(v) + 1]; ++k) {
+      const auto u = static_cast<size_t>(adj.nbr[static_cast<size_t>(k)]);
+      const double du = d + (x[u] - x[static_cast<size_t>(v)]).norm();
+      if (du > reach || du >= dist[u]) continue;
+      dist[u] = du;
+      side[u] = side[static_cast<size_t>(v)];
+      queue.emplace(du, static_cast<int>(u));
+    }
+  }
+  // Copies at seams are the same point of the surface.
+  for (size_t v = 0; v < n; ++v) side[v] = side[static_cast<size_t>(representative[v])];
+  return side;
+}
+
+}  // namespace ft
