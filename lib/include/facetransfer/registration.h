@@ -50,7 +50,7 @@ struct RegistrationParams {
   /// Landmark weight relative to one data point, at the first step. It
   /// decays as (stiffness ratio)^landmarkDecay, so landmarks start the fit
   /// and the surfaces finish it: misplaced landmarks then matter little.
-  double landmarkWeight = 50, landmarkDecay = 2;
+  double landmarkWeight = 50, landmarkDecay = 3;
   /// Weight of a base boundary vertex pulled onto the target's boundary.
   double boundaryWeight = 5;
   /// Weight of the target-to-base closest points in the affine fit (per
