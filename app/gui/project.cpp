@@ -549,6 +549,21 @@ void Project::markEdited() {
   emit edited();
 }
 
+// A new document: no setup, no undo history, and every view told.
+void Project::startAfresh() {
+  setup_.reset();
+  transferred_ = std::make_shared<std::vector<ft::Points>>();
+  undo_.clear();
+  emit baseChanged();
+  emit animationsChanged();
+  emit targetChanged();
+  emit landmarksChanged(Model::Base);
+  emit landmarksChanged(Model::Target);
+  emit settingsChanged();
+  emit timelineChanged();
+  emit setupChanged();
+}
+
 void Project::clear() {
   projectFile_.clear();
   basePath_.clear();
@@ -563,17 +578,7 @@ void Project::clear() {
   points_[1].fill(-1);
   settings_ = ft::Settings{};
   timeline_ = ft::Timeline{};
-  setup_.reset();
-  transferred_ = std::make_shared<std::vector<ft::Points>>();
-  undo_.clear();
-  emit baseChanged();
-  emit animationsChanged();
-  emit targetChanged();
-  emit landmarksChanged(Model::Base);
-  emit landmarksChanged(Model::Target);
-  emit settingsChanged();
-  emit timelineChanged();
-  emit setupChanged();
+  startAfresh();
   setModified(false);
 }
 
@@ -629,18 +634,8 @@ void Project::adopt(const Contents& c, const QString& projectFile) {
   truth_ = c.truth;
   settings_ = c.file.settings ? *c.file.settings : ft::Settings{};
   timeline_ = c.file.timeline ? *c.file.timeline : ft::Timeline{};
-  setup_.reset();
-  transferred_ = std::make_shared<std::vector<ft::Points>>();
-  undo_.clear();
   // Everything is in place before anyone hears of it.
-  emit baseChanged();
-  emit animationsChanged();
-  emit targetChanged();
-  emit landmarksChanged(Model::Base);
-  emit landmarksChanged(Model::Target);
-  emit settingsChanged();
-  emit timelineChanged();
-  emit setupChanged();
+  startAfresh();
   emit groundTruthChanged();
   markEdited();
 }

@@ -203,6 +203,7 @@ signals:
   void edited();
 
 private:
+  void startAfresh();
   void markEdited();
 
   QString projectFile_, basePath_, shapesDir_, targetPath_, truthDir_;

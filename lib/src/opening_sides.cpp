@@ -14,10 +14,7 @@
 #include "pieces.h"
 
 #include <algorithm>
-#include <functional>
-#include <limits>
 #include <map>
-#include <queue>
 
 namespace ft {
 namespace {
@@ -160,24 +157,9 @@ std::vector<signed char> openingSides(const Points& x, const std::vector<std::ar
   // Every vertex within `reach` of a rim along the surface takes the side of
   // the nearest one. Distances along edges never cross an opening, so the
   // upper lip is reached from the upper rim first however close the lower is.
-  const Adjacency adj = vertexAdjacency(n, wt);
-  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-  for (int v : sources) dist[static_cast<size_t>(v)] = 0, queue.emplace(0.0, v);
-  while (!queue.empty()) {
-    const auto [d, v] = queue.top();
-    queue.pop();
-    if (d > dist[static_cast<size_t>(v)]) continue;
-    for (int k = adj.start[static_cast<size_t>(v)]; k < adj.start[static_cast<size_t>(v) + 1]; ++k) {
-      const auto u = static_cast<size_t>(adj.nbr[static_cast<size_t>(k)]);
-      const double du = d + (x[u] - x[static_cast<size_t>(v)]).norm();
-      if (du > reach || du >= dist[u]) continue;
-      dist[u] = du;
-      side[u] = side[static_cast<size_t>(v)];
-      queue.emplace(du, static_cast<int>(u));
-    }
-  }
+  const std::vector<int> nearest = nearestAlongEdges(x, vertexAdjacency(n, wt), sources, reach);
+  for (size_t v = 0; v < n; ++v)
+    if (nearest[v] >= 0) side[v] = side[static_cast<size_t>(sources[static_cast<size_t>(nearest[v])])];
   // Copies at seams are the same point of the surface.
   for (size_t v = 0; v < n; ++v) side[v] = side[static_cast<size_t>(representative[v])];
   return side;

@@ -6,6 +6,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <queue>
 
@@ -165,36 +166,46 @@ std::vector<std::array<int, 3>> faceTriangles(const PieceSplit& s, const std::ve
   return out;
 }
 
-std::vector<int> nearestCoveredAlongSurface(const Points& x, const std::vector<std::array<int, 3>>& tris,
-                                            const std::vector<int>& rep, const std::vector<char>& covered) {
+std::vector<int> nearestAlongEdges(const Points& x, const Adjacency& adj, const std::vector<int>& sources, double reach) {
   const size_t n = x.size();
-  const Adjacency adj = vertexAdjacency(n, welded(tris, rep));
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
-  std::vector<int> source(n, -1);
+  std::vector<int> nearest(n, -1);
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-  for (size_t v = 0; v < n; ++v)
-    if (covered[v]) {
-      const auto r = static_cast<size_t>(rep[v]);
-      if (dist[r] > 0) dist[r] = 0, source[r] = static_cast<int>(v), queue.emplace(0.0, static_cast<int>(r));
-    }
+  for (size_t i = 0; i < sources.size(); ++i) {
+    const auto v = static_cast<size_t>(sources[i]);
+    if (nearest[v] >= 0) continue;
+    dist[v] = 0, nearest[v] = static_cast<int>(i), queue.emplace(0.0, sources[i]);
+  }
   while (!queue.empty()) {
     const auto [d, v] = queue.top();
     queue.pop();
     if (d > dist[static_cast<size_t>(v)]) continue;
     for (int k = adj.start[static_cast<size_t>(v)]; k < adj.start[static_cast<size_t>(v) + 1]; ++k) {
       const auto u = static_cast<size_t>(adj.nbr[static_cast<size_t>(k)]);
-      const double nd = d + (x[u] - x[static_cast<size_t>(v)]).norm();
-      if (nd < dist[u]) {
-        dist[u] = nd;
-        source[u] = source[static_cast<size_t>(v)];
-        queue.emplace(nd, static_cast<int>(u));
-      }
+      const double du = d + (x[u] - x[static_cast<size_t>(v)]).norm();
+      if (du > reach || du >= dist[u]) continue;
+      dist[u] = du;
+      nearest[u] = nearest[static_cast<size_t>(v)];
+      queue.emplace(du, static_cast<int>(u));
     }
   }
-  std::vector<int> out(n, -1);
+  return nearest;
+}
+
+std::vector<int> nearestCoveredAlongSurface(const Points& x, const std::vector<std::array<int, 3>>& tris,
+                                            const std::vector<int>& rep, const std::vector<char>& covered) {
+  const size_t n = x.size();
+  // Paths run on the welded surface; each source stands for its first covered copy.
+  std::vector<int> sources, coveredVertex;
   for (size_t v = 0; v < n; ++v)
-    if (!covered[v]) out[v] = source[static_cast<size_t>(rep[v])];
+    if (covered[v]) sources.push_back(rep[v]), coveredVertex.push_back(static_cast<int>(v));
+  const std::vector<int> nearest = nearestAlongEdges(x, vertexAdjacency(n, welded(tris, rep)), sources);
+  std::vector<int> out(n, -1);
+  for (size_t v = 0; v < n; ++v) {
+    const int i = nearest[static_cast<size_t>(rep[v])];
+    if (!covered[v] && i >= 0) out[v] = coveredVertex[static_cast<size_t>(i)];
+  }
   return out;
 }
 

@@ -19,6 +19,7 @@
 #include "facetransfer/mesh.h"
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,11 @@ private:
   std::vector<double> share_;
   double sigma_ = 0;                   ///< robust-fit residual scale
 };
+
+/// Shortest paths along the edges from several sources at once: per vertex,
+/// the index into `sources` of the nearest one, or -1 beyond `reach`.
+std::vector<int> nearestAlongEdges(const Points& positions, const Adjacency& adjacency, const std::vector<int>& sources,
+                                   double reach = std::numeric_limits<double>::infinity());
 
 /// For each vertex off the covered face but welded to it, the covered face
 /// vertex nearest along the surface (-1 when none is reachable, or for

@@ -477,16 +477,20 @@ double maxDistance(const ft::Points& a, const ft::Points& b) {
   return d;
 }
 
+// The demo project in a shown window with its setup computed, prompts off.
+bool openDemo(MainWindow& m) {
+  m.setPromptsEnabled(false);
+  m.resize(1200, 760);
+  m.show();
+  return QTest::qWaitForWindowExposed(&m) && m.openProject(QStringLiteral(FT_SOURCE_DIR "/data/demo.ftproj")) &&
+         m.computeSetupBlocking();
+}
+
 }  // namespace
 
 void GuiTest::liveLinkTakeAsOneClip() {
   MainWindow m;
-  m.setPromptsEnabled(false);
-  m.resize(1200, 760);
-  m.show();
-  QVERIFY(QTest::qWaitForWindowExposed(&m));
-  QVERIFY(m.openProject(QStringLiteral(FT_SOURCE_DIR "/data/demo.ftproj")));
-  QVERIFY(m.computeSetupBlocking());
+  QVERIFY(openDemo(m));
   Project* pr = m.project();
   pr->setTimeline(ft::Timeline{});
   const QString csv = writeTake(tmp_.filePath("take.csv"));
@@ -630,12 +634,7 @@ void GuiTest::liveLinkTakeAsOneClip() {
 
 void GuiTest::objSequenceAsOneClip() {
   MainWindow m;
-  m.setPromptsEnabled(false);
-  m.resize(1200, 760);
-  m.show();
-  QVERIFY(QTest::qWaitForWindowExposed(&m));
-  QVERIFY(m.openProject(QStringLiteral(FT_SOURCE_DIR "/data/demo.ftproj")));
-  QVERIFY(m.computeSetupBlocking());
+  QVERIFY(openDemo(m));
   Project* pr = m.project();
   pr->setTimeline(ft::Timeline{});
   // Five frames of the base at 10 fps: the jaw opening by quarters.
@@ -1349,12 +1348,7 @@ QString heatmapStatus(MainWindow& m) {
 void GuiTest::errorHeatmapMatchesEval() {
   const QString demo = QStringLiteral(FT_SOURCE_DIR "/data/demo");
   MainWindow m;
-  m.setPromptsEnabled(false);
-  m.resize(1200, 760);
-  m.show();
-  QVERIFY(QTest::qWaitForWindowExposed(&m));
-  QVERIFY(m.openProject(QStringLiteral(FT_SOURCE_DIR "/data/demo.ftproj")));
-  QVERIFY(m.computeSetupBlocking());
+  QVERIFY(openDemo(m));
   const Project& pr = *m.project();
   const int pose = pr.base()->poseIndex("jawOpen");
   QVERIFY(pose >= 0);
@@ -1468,12 +1462,7 @@ void GuiTest::errorHeatmapWithoutMask() {
   QVERIFY(QDir().mkpath(dir + "/truth"));
   QVERIFY(QFile::copy(demo + "/target/truth/jawOpen.obj", dir + "/truth/jawOpen.obj"));
   MainWindow m;
-  m.setPromptsEnabled(false);
-  m.resize(1200, 760);
-  m.show();
-  QVERIFY(QTest::qWaitForWindowExposed(&m));
-  QVERIFY(m.openProject(QStringLiteral(FT_SOURCE_DIR "/data/demo.ftproj")));
-  QVERIFY(m.computeSetupBlocking());
+  QVERIFY(openDemo(m));
   QVERIFY(m.loadGroundTruth(dir));
   const Project& pr = *m.project();
   m.errorHeatmapAction()->setChecked(true);
