@@ -206,6 +206,11 @@ Announced checkPlyHeader(const std::string& path, long long fileSize) {
   Announced a;
   long long left = fileSize - static_cast<long long>(pos);
   for (const auto& e : elements) {
+    // With no properties an element takes no bytes, so its count bounds
+    // nothing, and OpenMesh reserves it whole (fuzz_openmesh: 'element face
+    // 2000000000' whose only line after it was an obj_info, 8 GB).
+    if (e.count > 0 && e.props.empty())
+      headerFail(path, "PLY element '" + e.name + "': " + std::to_string(e.count) + " announced, but it has no properties");
     checkFits(path, "PLY element '" + e.name + "'", e.count, e.minBytes, left);
     left -= e.count * e.minBytes;
     if (e.name == "vertex") a.vertices = e.count;

@@ -81,6 +81,11 @@ write('ply_binary_comment.ply', base64.b64decode(
     'dCB2ZXJuZGljZXMKZW5kX2hlYWRlcgoxIDAgMAoxMCAgMAowIDEgMAowIC0xIDAKIDAgMDEK'
     'MyAwIDEgMgozIDEgMCAzCiAwMSAzbWVudCA2YGFzY2lpICA5Cm9ial9pbmZvIG1lbnT//yAz'
     '//f//3ViZWZvcm1hdG50NQo='))
+# Found by fuzz_openmesh: a face element with no properties (its list line
+# turned into an obj_info) announced 2e9 faces; OpenMesh reserved 8 GB.
+write('ply_element_without_properties.ply', 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n'
+      'property float y\nproperty float z\nelement face 2000000000\nobj_info list uchar int vertex_indices\n'
+      'end_header\n' + tri)
 write('ply_element_twice.ply', 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n'
       'element vertex 1\nproperty float y\nend_header\n0\n1\n')
 write('empty.off', b'')
