@@ -29,19 +29,26 @@ struct BoundaryLoops {
 };
 
 BoundaryLoops boundaryLoops(size_t n, const std::vector<std::array<int, 3>>& tris) {
-  std::map<std::pair<int, int>, int> uses;
+  // Every edge once per triangle, sorted: an edge that appears once is on the boundary.
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(3 * tris.size());
   for (const auto& t : tris)
     for (int k = 0; k < 3; ++k) {
       const int a = t[static_cast<size_t>(k)], b = t[static_cast<size_t>((k + 1) % 3)];
-      ++uses[{std::min(a, b), std::max(a, b)}];
+      edges.emplace_back(std::min(a, b), std::max(a, b));
     }
+  std::sort(edges.begin(), edges.end());
   BoundaryLoops out;
   out.next.resize(n);
-  for (const auto& [e, count] : uses)
-    if (count == 1) {
-      out.next[static_cast<size_t>(e.first)].push_back(e.second);
-      out.next[static_cast<size_t>(e.second)].push_back(e.first);
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 1) {
+      out.next[static_cast<size_t>(edges[i].first)].push_back(edges[i].second);
+      out.next[static_cast<size_t>(edges[i].second)].push_back(edges[i].first);
     }
+    i = j;
+  }
   std::vector<char> seen(n, 0);
   for (size_t v = 0; v < n; ++v) {
     if (seen[v] || out.next[v].empty()) continue;
