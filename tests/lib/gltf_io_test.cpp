@@ -99,6 +99,16 @@ json triangleDoc(Bin& bin) {
   return doc;
 }
 
+// Appends float positions (3 per vertex) as a new buffer view and accessor;
+// returns the accessor's index.
+int addPositions(json& doc, Bin& bin, const std::vector<float>& xyz) {
+  const size_t offset = bin.add(xyz);
+  doc["bufferViews"].push_back(view(offset, 4 * xyz.size(), 34962));
+  doc["accessors"].push_back(accessor(int(doc["bufferViews"].size()) - 1, kFloat, xyz.size() / 3, "VEC3"));
+  return int(doc["accessors"].size()) - 1;
+}
+
+
 // --- round trips -------------------------------------------------------------
 
 struct Shapes {
@@ -521,10 +531,8 @@ TEST(GltfRead, MirroringMatrixReversesWinding) {
 TEST(GltfRead, UnnamedTargetsGetDefaultNamesAndNoAnimation) {
   Bin bin;
   json doc = triangleDoc(bin);
-  const size_t d = bin.add(std::vector<float>{0, 0, 0, 0, 0, 2, 0, 0, 0});
-  doc["bufferViews"].push_back(view(d, 36, 34962));
-  doc["accessors"].push_back(accessor(4, kFloat, 3, "VEC3"));
-  doc["meshes"][0]["primitives"][0]["targets"].push_back({{"POSITION", 4}});
+  const int d = addPositions(doc, bin, {0, 0, 0, 0, 0, 2, 0, 0, 0});
+  doc["meshes"][0]["primitives"][0]["targets"].push_back({{"POSITION", d}});
   doc["meshes"][0]["extras"] = {{"targetNames", {"", 7}}};  // neither is a usable name
   const std::string path = writeFiles(test::tempDir("gltf_unnamed"), "unnamed", doc, bin);
   const BaseModel b = readGltfBase(path);
@@ -553,10 +561,8 @@ TEST(GltfRead, TargetMergesEveryMeshOfTheSceneAndBaseKeepsTheFirst) {
   // export heads whose pieces are objects of their own.
   Bin bin;
   json doc = triangleDoc(bin);
-  const size_t p = bin.add(std::vector<float>{0, 0, 0, 0, 0, 1, 0, 1, 0});
-  doc["bufferViews"].push_back(view(p, 36, 34962));
-  doc["accessors"].push_back(accessor(4, kFloat, 3, "VEC3"));
-  doc["meshes"].push_back({{"primitives", {{{"attributes", {{"POSITION", 4}}}}}}});
+  const int p = addPositions(doc, bin, {0, 0, 0, 0, 0, 1, 0, 1, 0});
+  doc["meshes"].push_back({{"primitives", {{{"attributes", {{"POSITION", p}}}}}}});
   doc["nodes"] = {{{"name", "head"}, {"children", {1, 2}}, {"translation", {0, 10, 0}}},
                   {{"name", "face"}, {"mesh", 0}},
                   {{"name", "tooth"}, {"mesh", 1}, {"translation", {0, -1, 0}}},
