@@ -1,5 +1,5 @@
-// Issue 7's method: the regions only split the seams, the registration gives
-// the correspondence, and its affine map makes the displacement shape-aware.
+// Issue 7's method: the openings split the seams, the registration gives the
+// correspondence, and its affine map makes the displacement shape-aware.
 #include "facetransfer/transfer.h"
 
 #include "facetransfer/threads.h"
@@ -19,9 +19,10 @@ constexpr size_t kForehead = 14, kChin = 15;
 
 void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangulation& tt,
                                          const Points& targetPositions, const ProgressFn& pf) {
-  // The fit only sees the pieces that carry the landmarks. The target's
-  // split (~0.3 s at 100k vertices) does not depend on the regions, so it
-  // runs on another thread while they are computed.
+  // The fit only sees the pieces that carry the landmarks. The regions no
+  // longer steer it (the seams come from the openings) but are kept for the
+  // app's overlay and its hover readout. The target's split (~0.3 s at 100k
+  // vertices) does not depend on them, so it runs on another thread meanwhile.
   const auto launch = threadCount() > 1 ? std::launch::async : std::launch::deferred;
   auto targetSplit = std::async(launch, [&] { return splitPieces(targetCommon_, tt.tris, targetKeyPoints_); });
   report(pf, "base regions", 0.0);
