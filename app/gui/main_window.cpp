@@ -1052,12 +1052,10 @@ void MainWindow::syncCamera(int from) {
 
 void MainWindow::renderBoth() {
   // Deferred: the several changes of one user action (a new setup recolours
-  // and re-poses both views) cost one render per view, not one each. The
-  // target's render is asked for from a timer, so the event loop turns
-  // between the two renders: under software OpenGL each takes tens of ms,
-  // and the UI then waits for the longer one, not for both.
+  // and re-poses both views) cost one render per view, not one each, and
+  // the two renders fall in different passes of the event loop.
   views_[0]->requestRender();
-  QTimer::singleShot(1, views_[1], [v = views_[1]] { v->requestRender(); });
+  views_[1]->requestRender();
 }
 
 QImage MainWindow::renderViews() {

@@ -2,11 +2,14 @@
 
 #include "heatmap.h"
 
+#include <QCoreApplication>
 #include <QLineF>
 #include <QMouseEvent>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
+#include <QPointer>
+#include <QTimer>
 #include <vtkActor.h>
 #include <vtkBillboardTextActor3D.h>
 #include <vtkCallbackCommand.h>
@@ -14,6 +17,7 @@
 #include <vtkCellArray.h>
 #include <vtkCellPicker.h>
 #include <vtkDoubleArray.h>
+#include <vtkFloatArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkImageData.h>
 #include <vtkInteractorStyleTrackballCamera.h>
@@ -32,6 +36,8 @@
 #include <vtkTextProperty.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkWindowToImageFilter.h>
+
+#include <deque>
 
 namespace ftgui {
 
@@ -150,6 +156,23 @@ MeshView::~MeshView() = default;
 
 vtkRenderer* MeshView::renderer() const { return renderer_; }
 
+namespace {
+
+vtkSmartPointer<vtkFloatArray> floatTuples(const ft::Points& v) {
+  auto a = vtkSmartPointer<vtkFloatArray>::New();
+  a->SetNumberOfComponents(3);
+  a->SetNumberOfTuples(vtkIdType(v.size()));
+  float* out = a->GetPointer(0);
+  for (const auto& x : v) {
+    *out++ = float(x.x());
+    *out++ = float(x.y());
+    *out++ = float(x.z());
+  }
+  return a;
+}
+
+}  // namespace
+
 void MeshView::setMesh(const ft::Mesh* mesh) {
   mesh_ = mesh;
   points_.fill(-1);
@@ -199,11 +222,10 @@ void MeshView::setMesh(const ft::Mesh* mesh) {
 void MeshView::setPositions(const ft::Points& positions) {
   if (!mesh_ || positions.size() != mesh_->vertexCount()) return;
   positions_ = positions;
+  // Single precision, as the GPU draws them: VTK then copies the arrays
+  // into its buffers as they are instead of converting them on every render.
   auto pts = vtkSmartPointer<vtkPoints>::New();
-  pts->SetDataTypeToDouble();
-  pts->SetNumberOfPoints(vtkIdType(positions.size()));
-  for (size_t i = 0; i < positions.size(); ++i)
-    pts->SetPoint(vtkIdType(i), positions[i].data());
+  pts->SetData(floatTuples(positions));
   poly_->SetPoints(pts);
   updateNormals();
   poly_->Modified();  // also tells the cell locator to rebuild before the next pick
@@ -213,11 +235,7 @@ void MeshView::setPositions(const ft::Points& positions) {
 
 void MeshView::updateNormals() {
   normals_ = ft::vertexNormals(positions_, tris_.tris);
-  auto arr = vtkSmartPointer<vtkDoubleArray>::New();
-  arr->SetNumberOfComponents(3);
-  arr->SetNumberOfTuples(vtkIdType(normals_.size()));
-  for (size_t i = 0; i < normals_.size(); ++i) arr->SetTuple(vtkIdType(i), normals_[i].data());
-  poly_->GetPointData()->SetNormals(arr);
+  poly_->GetPointData()->SetNormals(floatTuples(normals_));
 }
 
 void MeshView::setPoints(const PointArray& points, int current) {
@@ -369,12 +387,108 @@ void MeshView::render() {
   if (renderWindow()) renderWindow()->Render();
 }
 
+namespace {
+
+// The views waiting for a deferred render, served one per pass of the event
+// loop. Under software OpenGL a render of a 50k-vertex view takes tens of
+// ms; served one at a time, the input and timers that came in meanwhile get
+// in between two views' renders instead of waiting for both. A single-shot
+// QTimer started anew after each render, so it falls due after the timers
+// that fell due during that render. (QTimer::singleShot(0) would not do: Qt
+// 5.15 makes it a posted event, and posted events run back to back; nor would
+// a repeating zero timer, which Qt reschedules from the start of the pass.)
+struct RenderQueue {
+  std::deque<QPointer<MeshView>> views;
+  QTimer* timer = nullptr;
+
+  static RenderQueue& instance() {
+    static RenderQueue q;
+    if (!q.timer) {
+      q.timer = new QTimer(QCoreApplication::instance());
+      q.timer->setSingleShot(true);
+      q.timer->setInterval(0);
+      QObject::connect(q.timer, &QTimer::timeout, [] { instance().serveOne(); });
+    }
+    return q;
+  }
+  void add(MeshView* v) {
+    views.emplace_back(v);
+    if (!timer->isActive()) timer->start();
+  }
+  void serveOne() {
+    while (!views.empty()) {
+      QPointer<MeshView> v = views.front();
+      views.pop_front();
+      if (v && v->renderPending()) {
+        v->render();
+        break;
+      }
+    }
+    if (!views.empty()) timer->start();
+  }
+};
+
+}  // namespace
+
+void MeshView::initializeGL() {
+  QVTKOpenGLNativeWidget::initializeGL();
+  QTimer::singleShot(0, this, &MeshView::warmUp);
+}
+
+void MeshView::warmUp() {
+  // The first render of each kind of actor compiles its shaders and, under
+  // software OpenGL, that costs more than drawing a 50k-vertex face: done
+  // here, at start-up, on a tetrahedron standing in for the face (plain and
+  // coloured, with a glyph, a label and the highlight), so that opening a
+  // project costs only the drawing. A face that came first needs none.
+  if (mesh_ || !renderWindow()) return;
+  auto pts = vtkSmartPointer<vtkPoints>::New();
+  double corners[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  auto normals = vtkSmartPointer<vtkFloatArray>::New();
+  normals->SetNumberOfComponents(3);
+  auto colors = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  colors->SetNumberOfComponents(3);
+  for (const auto& c : corners) {
+    pts->InsertNextPoint(c);
+    normals->InsertNextTuple3(c[0] - 0.25, c[1] - 0.25, c[2] - 0.25);
+    colors->InsertNextTuple3(200, 120, 60);
+  }
+  auto cells = vtkSmartPointer<vtkCellArray>::New();
+  const vtkIdType tris[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  for (const auto& t : tris) cells->InsertNextCell(3, t);
+  poly_->SetPoints(pts);
+  poly_->SetPolys(cells);
+  poly_->GetPointData()->SetNormals(normals);
+
+  auto camera = vtkSmartPointer<vtkCamera>::New();
+  camera->DeepCopy(renderer_->GetActiveCamera());
+  surface_->VisibilityOn();
+  spheres_[0]->SetCenter(corners[1]);
+  spheres_[0]->SetRadius(0.05);
+  glyphs_[0]->VisibilityOn();
+  labels_[0]->SetPosition(corners[1]);
+  labels_[0]->VisibilityOn();
+  highlightSphere_->SetCenter(corners[2]);
+  highlightActor_->VisibilityOn();
+  renderer_->ResetCamera();  // off-screen actors would be culled, not drawn
+  render();
+  poly_->GetPointData()->SetScalars(colors);
+  surface_->GetMapper()->ScalarVisibilityOn();
+  render();
+
+  poly_->Initialize();
+  updateColors();
+  surface_->VisibilityOff();
+  updateGlyphs();
+  updateHighlight();
+  renderer_->GetActiveCamera()->DeepCopy(camera);
+  render();
+}
+
 void MeshView::requestRender() {
   if (renderPending_) return;
   renderPending_ = true;
-  QTimer::singleShot(0, this, [this] {
-    if (renderPending_) render();
-  });
+  RenderQueue::instance().add(this);
 }
 
 bool MeshView::softwareOpenGL() {

@@ -60,8 +60,9 @@ public:
   void setTitle(const QString& title);
   /// Renders now.
   void render();
-  /// Renders once the event loop is next idle; any number of requests
-  /// before that cost one render.
+  /// Renders on a later pass of the event loop; any number of requests
+  /// before that cost one render. The views waiting are drawn one per pass,
+  /// so the UI answers between two views' renders.
   void requestRender();
   bool renderPending() const { return renderPending_; }
   /// True when OpenGL is a software rasterizer (llvmpipe, softpipe, swrast).
@@ -119,8 +120,10 @@ protected:
   void mouseMoveEvent(QMouseEvent* e) override;
   void mouseReleaseEvent(QMouseEvent* e) override;
   void leaveEvent(QEvent* e) override;
+  void initializeGL() override;
 
 private:
+  void warmUp();
   void updateGlyphs();
   void updateHighlight();
   void updateNormals();

@@ -72,6 +72,7 @@ private slots:
   void computeSetup();
   void hoverHighlightsMatchedBaseVertex();
   void hoverIsThrottled();
+  void viewsRenderOneAtATime();
   void dragLandmarkIsOneUndoableStep();
   void hiddenGlyphIsNotGrabbed();
   void overlappingClipsAdd();
@@ -315,6 +316,38 @@ void GuiTest::hoverIsThrottled() {
   QMouseEvent leave(QEvent::MouseMove, off, tv->mapToGlobal(off), Qt::NoButton, Qt::NoButton, Qt::NoModifier);
   QApplication::sendEvent(tv, &leave);
   QTRY_COMPARE_WITH_TIMEOUT(w_->hoveredTargetVertex(), -1, 5000);
+}
+
+void GuiTest::viewsRenderOneAtATime() {
+  MeshView a, b;
+  const int visibleBefore = a.renderer()->VisibleActorCount();  // the title
+  for (MeshView* v : {&a, &b}) {
+    v->resize(240, 200);
+    v->show();
+    QVERIFY(QTest::qWaitForWindowExposed(v));
+  }
+  // Their start-up warm-up renders (shader compilation) leave them empty.
+  QTest::qWait(100);
+  QCOMPARE(a.polyData()->GetNumberOfPoints(), vtkIdType(0));
+  QCOMPARE(a.renderer()->VisibleActorCount(), visibleBefore);
+  // A timer that falls due while the first view renders runs before the
+  // second view's render: the UI answers between two long renders.
+  a.requestRender();
+  b.requestRender();
+  QVERIFY(a.renderPending() && b.renderPending());
+  bool aPending = true, bPending = false, fired = false;
+  QTimer beat;  // an object, not QTimer::singleShot(0): that is a posted event
+  beat.setSingleShot(true);
+  connect(&beat, &QTimer::timeout, this, [&] {
+    fired = true;
+    aPending = a.renderPending();
+    bPending = b.renderPending();
+  });
+  beat.start(0);
+  QTRY_VERIFY(fired);
+  QVERIFY(!aPending);
+  QVERIFY(bPending);
+  QTRY_VERIFY(!b.renderPending());
 }
 
 void GuiTest::dragLandmarkIsOneUndoableStep() {
