@@ -113,6 +113,8 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   }
   if (bIn.keyPoints.size() != tIn.keyPoints.size())
     throw InputError("", "registration needs the same key points on both models");
+  std::vector<double> share = bIn.keyPointShares;
+  share.resize(bIn.keyPoints.size(), 1.0);
 
   std::vector<signed char> targetSides = tIn.sides;
   if (targetSides.size() == m)
@@ -218,7 +220,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   auto matrixAt = [&](int step) {
     const StepSystem sys = stepSystem(step);
     std::vector<double> w(n, 1.0);
-    for (int k : bIn.keyPoints) w[static_cast<size_t>(k)] += sys.beta;
+    for (size_t k = 0; k < bIn.keyPoints.size(); ++k) w[static_cast<size_t>(bIn.keyPoints[k])] += sys.beta * share[k];
     if (useBoundary)
       for (size_t i = 0; i < n; ++i)
         if (baseIndex.boundary()[i]) w[i] += prm.boundaryWeight;
@@ -288,7 +290,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
         add(hom(l[0] * B[t[0]] + l[1] * B[t[1]] + l[2] * B[t[2]]), T[j], targetWeight);
       }
     for (size_t k = 0; k < bIn.keyPoints.size(); ++k)
-      add(hom(B[static_cast<size_t>(bIn.keyPoints[k])]), T[static_cast<size_t>(tIn.keyPoints[k])], landmarkWeight);
+      add(hom(B[static_cast<size_t>(bIn.keyPoints[k])]), T[static_cast<size_t>(tIn.keyPoints[k])], landmarkWeight * share[k]);
     const Eigen::Matrix<double, 4, 3> A = N.ldlt().solve(r);  // x' = A^T [x; 1]
     affineLinear = A.topRows<3>().transpose();
     const Vec3 shift = A.row(3).transpose();
@@ -311,7 +313,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
         rhs.row(static_cast<Eigen::Index>(i)) = ((bOk[i] ? bh[i].point : X[i]) - B0[i]).transpose();
       for (size_t k = 0; k < bIn.keyPoints.size(); ++k) {
         const auto i = static_cast<size_t>(bIn.keyPoints[k]);
-        rhs.row(static_cast<Eigen::Index>(i)) += beta * (T[static_cast<size_t>(tIn.keyPoints[k])] - B0[i]).transpose();
+        rhs.row(static_cast<Eigen::Index>(i)) += beta * share[k] * (T[static_cast<size_t>(tIn.keyPoints[k])] - B0[i]).transpose();
       }
       if (useBoundary)
         for (size_t i = 0; i < n; ++i) {

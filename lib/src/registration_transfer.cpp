@@ -2,6 +2,7 @@
 // correspondence, and its affine map makes the displacement shape-aware.
 #include "facetransfer/transfer.h"
 
+#include "facetransfer/landmarks.h"
 #include "facetransfer/threads.h"
 #include "pieces.h"
 #include "surface_index.h"
@@ -49,6 +50,17 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   t.tris = &targetFace;
   t.sides = sides(targetCommon_, targetFace, targetPieces, targetKeyPoints_);
   t.keyPoints = targetKeyPoints_;
+  // An eye whose opening both faces have lets its rims carry the lids, and
+  // its lid landmarks weigh less (lidLandmarkShare); without the opening on
+  // both, the landmarks are all that places the lids.
+  b.keyPointShares.assign(baseKeyPoints_.size(), 1.0);
+  auto hasSide = [](const std::vector<signed char>& v, SeamSide x) { return std::find(v.begin(), v.end(), x) != v.end(); };
+  const struct { SeamSide side; int upper, lower; } eyes[] = {
+      {UpperRightLidSide, lm::UpperRightEyelid, lm::LowerRightEyelid},
+      {UpperLeftLidSide, lm::UpperLeftEyelid, lm::LowerLeftEyelid}};
+  for (const auto& e : eyes)
+    if (hasSide(b.sides, e.side) && hasSide(t.sides, e.side))
+      for (int l : {e.upper, e.lower}) b.keyPointShares[static_cast<size_t>(l)] = settings_.registration.lidLandmarkShare;
   const ProgressFn inner = [&](const std::string& stage, double f) {
     report(pf, stage, 0.2 + 0.8 * f);
     return true;

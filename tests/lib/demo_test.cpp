@@ -54,7 +54,7 @@ TEST(Demo, VertexMethodIsAccurateOnBothTargets) {
 }
 
 TEST(Demo, RegistrationMethodBeatsTheVertexMethodOnBothTargets) {
-  // Measured 0.031 and 0.042 (vertex method: 0.075 and 0.139).
+  // Measured 0.031 and 0.043 (vertex method: 0.075 and 0.139).
   const EvalResult a = run("target", Settings{});
   const EvalResult b = run("target_coarse", Settings{});
   EXPECT_LT(a.pooled.eRel, 0.05);

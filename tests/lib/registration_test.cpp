@@ -275,3 +275,37 @@ TEST(Registration, AffineFitOnASpreadSampleOfTheTargetStillRecoversTheCorrespond
   // The same sample whatever the order (a sample by index would differ by ~2e-4).
   EXPECT_LT(worst, 1e-9) << worst;
 }
+
+TEST(Registration, AKeyPointsShareScalesItsPull) {
+  // The nose-tip landmark put 0.15 (an eighth of the face) off, with a
+  // landmark weight that does not decay: at full share the fit follows it
+  // there, at no share the surfaces alone place it.
+  const SlitPair p;
+  const Triangulation bt = triangulate(p.base), tt = triangulate(p.target);
+  Landmarks off = p.tl;
+  const Vec3 goal = p.target.positions[static_cast<size_t>(p.tl.vertex[lm::NoseTip])] + Vec3(0.15, 0, 0);
+  int nearest = 0;
+  for (size_t v = 0; v < p.target.vertexCount(); ++v)
+    if ((p.target.positions[v] - goal).norm() < (p.target.positions[static_cast<size_t>(nearest)] - goal).norm())
+      nearest = static_cast<int>(v);
+  off.vertex[lm::NoseTip] = nearest;
+  RegistrationInput b, t;
+  b.positions = &p.base.positions;
+  b.tris = &bt.tris;
+  b.keyPoints = keyPoints(p.bl);
+  t.positions = &p.target.positions;
+  t.tris = &tt.tris;
+  t.keyPoints = keyPoints(off);
+  auto distanceToTheMovedLandmark = [&](double share) {
+    b.keyPointShares.assign(b.keyPoints.size(), 1.0);
+    b.keyPointShares[lm::NoseTip] = share;
+    RegistrationParams prm;
+    prm.landmarkDecay = 0;
+    const Registration r = registerBaseToTarget(b, t, prm);
+    return (r.fittedBase[static_cast<size_t>(p.bl.vertex[lm::NoseTip])] -
+            p.target.positions[static_cast<size_t>(nearest)]).norm();
+  };
+  const double full = distanceToTheMovedLandmark(1.0), none = distanceToTheMovedLandmark(0.0);
+  EXPECT_LT(full, 0.5 * none) << "full share " << full << ", no share " << none;
+  EXPECT_GT(none, 0.08);
+}

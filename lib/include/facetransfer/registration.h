@@ -51,6 +51,13 @@ struct RegistrationParams {
   /// decays as (stiffness ratio)^landmarkDecay, so landmarks start the fit
   /// and the surfaces finish it: misplaced landmarks then matter little.
   double landmarkWeight = 50, landmarkDecay = 3;
+  /// The four lid landmarks' share of landmarkWeight. The eye openings'
+  /// rims already pull the base's lids onto the target's (boundaryWeight),
+  /// so a lid landmark adds little where it is right and drags the lid where
+  /// it is a few mm off: at 0.5 the worst eyeBlink over ten draws of 3 mm
+  /// landmark noise fell from 0.150 to 0.141 (ICT cases), at 1.0 the plain
+  /// cases' blinks are 0.004 to 0.006 better on dev_remesh_id.
+  double lidLandmarkShare = 0.5;
   /// Weight of a base boundary vertex pulled onto the target's boundary.
   double boundaryWeight = 5;
   /// Weight of the target-to-base closest points in the affine fit (per
@@ -75,6 +82,8 @@ struct RegistrationInput {
   const std::vector<std::array<int, 3>>* tris = nullptr;
   std::vector<signed char> sides;
   std::vector<int> keyPoints;
+  /// Per key point, its share of the landmark weight; empty for 1 each.
+  std::vector<double> keyPointShares;
 };
 
 struct Registration {
