@@ -188,7 +188,9 @@ void MeshView::setMesh(const ft::Mesh* mesh) {
     poly_->Initialize();
     positions_.clear();
     surface_->VisibilityOff();
+    updateColors();
     updateGlyphs();
+    updateHighlight();
     render();
     return;
   }
@@ -477,13 +479,8 @@ void MeshView::warmUp() {
   surface_->GetMapper()->ScalarVisibilityOn();
   render();
 
-  poly_->Initialize();
-  updateColors();
-  surface_->VisibilityOff();
-  updateGlyphs();
-  updateHighlight();
   renderer_->GetActiveCamera()->DeepCopy(camera);
-  render();
+  setMesh(nullptr);  // back to the empty view, drawn
 }
 
 void MeshView::requestRender() {
