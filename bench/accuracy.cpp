@@ -193,6 +193,7 @@ int main(int argc, char** argv) {
     else if (a == "--affine-iterations") gTuning.registration.affineIterations = std::stoi(v);
     else if (a == "--landmark-decay") gTuning.registration.landmarkDecay = std::stod(v);
     else if (a == "--lid-share") gTuning.registration.lidLandmarkShare = std::stod(v);
+    else if (a == "--fit-reach") gTuning.registration.fitReach = std::stod(v);
     else if (a == "--dead-zone") gTuning.registration.motionDeadZone = std::stod(v);
     else if (a == "--full-at") gTuning.registration.motionFullAt = std::stod(v);
     else if (a == "--raw-map") gRawMap = v == "on";

@@ -122,6 +122,10 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   SurfaceIndex targetIndex(ttris, targetSides, m);
   std::vector<char> targetOnSurface(m, 0);
   for (const auto& t : ttris) targetOnSurface[t[0]] = targetOnSurface[t[1]] = targetOnSurface[t[2]] = 1;
+  // The target vertices that pull on the fit: on the surface, in the fit area.
+  std::vector<char> targetPulls = targetOnSurface;
+  if (tIn.fit.size() == m)
+    for (size_t j = 0; j < m; ++j) targetPulls[j] = targetPulls[j] && tIn.fit[static_cast<size_t>(rep[j])];
   targetIndex.build(T);
   SurfaceIndex baseIndex(btris, bIn.sides, n);
   const Points targetNormals = vertexNormals(T, ttris);
@@ -144,7 +148,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   // of the index from cache (SurfaceIndex keeps its data in that order too).
   const std::vector<size_t> baseOrder = spatialOrder(B), targetOrder = spatialOrder(T);
   const std::vector<size_t> targetSample =
-      spreadSample(targetOrder, targetOnSurface, std::max<size_t>(prm.affineTargetSamples, 1));
+      spreadSample(targetOrder, targetPulls, std::max<size_t>(prm.affineTargetSamples, 1));
   std::vector<size_t> sampleOrder;
   {
     std::vector<char> inSample(m, 0);
@@ -158,6 +162,11 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   // eyeballs are left out of the face's fit by passing the face's triangles).
   std::vector<char> baseOnSurface(n, 0);
   for (const auto& t : btris) baseOnSurface[t[0]] = baseOnSurface[t[1]] = baseOnSurface[t[2]] = 1;
+  // The base vertices the target pulls on; the rest of the surface follows
+  // them through the stiffness alone.
+  std::vector<char> basePulled = baseOnSurface;
+  if (bIn.fit.size() == n)
+    for (size_t i = 0; i < n; ++i) basePulled[i] = basePulled[i] && bIn.fit[i];
   std::vector<SurfaceHit> bh(n), th(m);
   std::vector<char> bOk(n, 0), tOk(m, 0);
   double reject = 0;
@@ -180,14 +189,14 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     std::vector<double> bd;
     for (size_t i = 0; i < n; ++i) {
       const SurfaceHit& h = bh[i];
-      bOk[i] = baseOnSurface[i] && h.tri >= 0 && !targetIndex.onBoundary(h) &&
+      bOk[i] = basePulled[i] && h.tri >= 0 && !targetIndex.onBoundary(h) &&
                normalsAgree(xNormals[i], hitNormal(targetNormals, ttris[static_cast<size_t>(h.tri)], h.bary), cosMax);
       if (bOk[i]) bd.push_back(std::sqrt(h.dist2));
     }
     for (size_t s = 0; s < targetSample.size() && targetSide; ++s) {
       const size_t j = targetSample[s];
       const SurfaceHit& h = th[j];
-      tOk[j] = targetOnSurface[j] && h.tri >= 0 && !baseIndex.onBoundary(h) &&
+      tOk[j] = targetPulls[j] && h.tri >= 0 && !baseIndex.onBoundary(h) &&
                normalsAgree(targetNormals[j], hitNormal(xNormals, btris[static_cast<size_t>(h.tri)], h.bary), cosMax);
     }
     reject = std::max(4.0 * median(bd), 1e-3);
@@ -209,6 +218,16 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   const int steps = std::max(1, prm.stiffnessSteps);
   const int total = steps * prm.iterationsPerStep;
   const bool useBoundary = !targetBoundary.empty() && prm.boundaryWeight > 0;
+  auto pullsBoundary = [&](size_t i) { return basePulled[i] && baseIndex.boundary()[i]; };
+  // Data weight 1 for the pulled vertices and for those off the surface
+  // (nothing else holds them). The surface outside the fit area gets a
+  // thousandth, holding it where it is: far too little to resist the
+  // stiffness, so it bends along with its neighbours, and enough to keep
+  // the system definite where a part of it is all outside (a full head's
+  // skull cap as a piece of its own).
+  std::vector<double> dataWeight(n, 1.0);
+  for (size_t i = 0; i < n; ++i)
+    if (baseOnSurface[i] && !basePulled[i]) dataWeight[i] = 1e-3;
   struct StepSystem {
     double alpha, beta;
   };
@@ -219,11 +238,11 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   };
   auto matrixAt = [&](int step) {
     const StepSystem sys = stepSystem(step);
-    std::vector<double> w(n, 1.0);
+    std::vector<double> w = dataWeight;
     for (size_t k = 0; k < bIn.keyPoints.size(); ++k) w[static_cast<size_t>(bIn.keyPoints[k])] += sys.beta * share[k];
     if (useBoundary)
       for (size_t i = 0; i < n; ++i)
-        if (baseIndex.boundary()[i]) w[i] += prm.boundaryWeight;
+        if (pullsBoundary(i)) w[i] += prm.boundaryWeight;
     SpMat H = sys.alpha * K;
     for (size_t i = 0; i < n; ++i) H.coeffRef(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) += w[i];
     return H;
@@ -310,14 +329,14 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
       findMatches(false);
       Eigen::MatrixXd rhs(static_cast<Eigen::Index>(n), 3);
       for (size_t i = 0; i < n; ++i)
-        rhs.row(static_cast<Eigen::Index>(i)) = ((bOk[i] ? bh[i].point : X[i]) - B0[i]).transpose();
+        rhs.row(static_cast<Eigen::Index>(i)) = dataWeight[i] * ((bOk[i] ? bh[i].point : X[i]) - B0[i]).transpose();
       for (size_t k = 0; k < bIn.keyPoints.size(); ++k) {
         const auto i = static_cast<size_t>(bIn.keyPoints[k]);
         rhs.row(static_cast<Eigen::Index>(i)) += beta * share[k] * (T[static_cast<size_t>(tIn.keyPoints[k])] - B0[i]).transpose();
       }
       if (useBoundary)
         for (size_t i = 0; i < n; ++i) {
-          if (!baseIndex.boundary()[i]) continue;
+          if (!pullsBoundary(i)) continue;
           int id;
           double d2;
           const bool hit = targetBoundary.nearest(X[i], 1, &id, &d2) == 1 && d2 <= reject * reject;

@@ -50,6 +50,19 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   t.tris = &targetFace;
   t.sides = sides(targetCommon_, targetFace, targetPieces, targetKeyPoints_);
   t.keyPoints = targetKeyPoints_;
+  // The fit area, by the geodesic distance to the nearest landmark that the
+  // regions already hold.
+  auto fitArea = [&](const Points& x, const Regions& regions, const std::vector<int>& keys) {
+    std::vector<char> in;
+    if (settings_.registration.fitReach <= 0) return in;
+    const double reach = settings_.registration.fitReach *
+                         (x[static_cast<size_t>(keys[kForehead])] - x[static_cast<size_t>(keys[kChin])]).norm();
+    in.resize(x.size());
+    for (size_t v = 0; v < x.size(); ++v) in[v] = regions.label[v] >= 0 && regions.distance[v] <= reach;
+    return in;
+  };
+  b.fit = fitArea(baseCommon_, baseRegions_, baseKeyPoints_);
+  t.fit = fitArea(targetCommon_, targetRegions_, targetKeyPoints_);
   // An eye whose opening both faces have lets its rims carry the lids, and
   // its lid landmarks weigh less (lidLandmarkShare); without the opening on
   // both, the landmarks are all that places the lids.

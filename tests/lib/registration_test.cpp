@@ -309,3 +309,71 @@ TEST(Registration, AKeyPointsShareScalesItsPull) {
   EXPECT_LT(full, 0.5 * none) << "full share " << full << ", no share " << none;
   EXPECT_GT(none, 0.08);
 }
+
+namespace {
+
+// The slit face with a neck below its chin: `rows` rows of quads down to
+// y = -0.6, the neck leaning back (towards -z) by `lean` per unit of depth.
+// With `apart`, the neck's top row is a copy of the chin's row: a piece of
+// its own, welded to the face only by position (as a full head's parts are).
+Mesh withNeck(Mesh face, int nx, int rows, double lean, bool apart = false) {
+  const int copies = static_cast<int>(face.positions.size());
+  if (apart)
+    for (int i = 0; i <= nx; ++i) face.positions.push_back(face.positions[static_cast<size_t>(i)]);
+  const int first = static_cast<int>(face.positions.size());
+  for (int r = 1; r <= rows; ++r)
+    for (int i = 0; i <= nx; ++i) {
+      // Row 0 of the face grid is its first nx + 1 vertices (y = 0).
+      const Vec3 top = face.positions[static_cast<size_t>(i)];
+      const double depth = 0.6 * r / rows;
+      face.positions.push_back(top + Vec3(0, -depth, -lean * depth));
+    }
+  auto at = [&](int r, int i) { return r == 0 ? (apart ? copies + i : i) : first + (r - 1) * (nx + 1) + i; };
+  for (int r = 0; r < rows; ++r)
+    for (int i = 0; i < nx; ++i) face.addPolygon({at(r + 1, i), at(r + 1, i + 1), at(r, i + 1), at(r, i)});
+  return face;
+}
+
+}  // namespace
+
+TEST(Registration, ANeckOutsideTheFitAreaFollowsTheFace) {
+  // Both faces have a neck; the target's leans back by 0.15 at its foot.
+  // With the fit area ending 0.3 face lengths from the landmarks (the chin
+  // is 0.1 above the neck), the base's neck takes no part in the fit: the
+  // face is still found, the neck is carried along in one piece (zero data
+  // weight leaves it to the stiffness, which must still hold it), and the
+  // target's neck still gets its correspondence on the base's neck. A neck
+  // that is a piece of its own lies wholly outside: its system must still
+  // be definite.
+  for (const bool apart : {false, true}) {
+  SCOPED_TRACE(apart ? "neck apart" : "neck joined");
+  const SlitPair p;
+  const Mesh base = withNeck(p.base, p.nx, 18, 0.0, apart);
+  const Mesh target = withNeck(p.target, p.tx, 14, 0.25);
+  Settings s = registration();
+  s.registration.fitReach = 0.3;
+  const TransferSetup setup(base, p.bl, target, p.tl, s);
+  const Correspondence& c = setup.correspondence();
+  auto basePoint = [&](size_t v) {
+    Vec3 q = Vec3::Zero();
+    for (int k = 0; k < 3; ++k) q += c.weight[v][k] * base.positions[static_cast<size_t>(c.vertex[v][k])];
+    return q;
+  };
+  double faceError = 0;
+  for (size_t v = 0; v < p.flatTarget.vertexCount(); ++v) faceError += (basePoint(v) - p.flatTarget.positions[v]).norm();
+  EXPECT_LT(faceError / static_cast<double>(p.flatTarget.vertexCount()), 0.03);
+  size_t onNeck = 0;
+  for (size_t v = p.flatTarget.vertexCount(); v < target.vertexCount(); ++v) onNeck += basePoint(v).y() < -0.05;
+  EXPECT_GT(onNeck, 9 * (target.vertexCount() - p.flatTarget.vertexCount()) / 10);
+  const Triangulation bt = triangulate(base);
+  const Points& fitted = setup.fittedBase();
+  double stretch = 0;
+  for (const auto& tri : bt.tris)
+    for (int k = 0; k < 3; ++k) {
+      const auto i = static_cast<size_t>(tri[k]), j = static_cast<size_t>(tri[(k + 1) % 3]);
+      stretch = std::max(stretch, (fitted[i] - fitted[j]).norm() / (setup.baseFrame().toCommon(base.positions[i]) -
+                                                                    setup.baseFrame().toCommon(base.positions[j])).norm());
+    }
+  EXPECT_LT(stretch, 1.5);
+  }
+}

@@ -73,6 +73,14 @@ struct RegistrationParams {
   double motionDeadZone = 0.06, motionFullAt = 0.12;
   /// Closest points whose normals differ by more than this are ignored.
   double maxNormalAngleDeg = 60;
+  /// The fit area (TransferSetup): the vertices within this many face
+  /// lengths (forehead to chin) of a landmark along the surface; 0 for all.
+  /// The back of a head differs between identities and says nothing about
+  /// where the face is, yet the whole-surface fit gave it a say in the
+  /// face's alignment: on the ICT cases leaving it out took pooled E_rel
+  /// from 0.034/0.049/0.042 to 0.032/0.041/0.035 and the worst rise under
+  /// landmark noise from 0.019 to 0.012 (1.0: 0.042 and 0.016; 0.7: 0.042).
+  double fitReach = 0.85;
 };
 
 /// One side of the fit: positions in the common frame, triangles, seam sides
@@ -84,6 +92,11 @@ struct RegistrationInput {
   std::vector<int> keyPoints;
   /// Per key point, its share of the landmark weight; empty for 1 each.
   std::vector<double> keyPointShares;
+  /// Per vertex, whether its surface takes part in the fit (the fit area;
+  /// empty: all). Base vertices outside are carried along by the stiffness
+  /// alone, target vertices outside pull on nothing; every target vertex
+  /// still gets a correspondence.
+  std::vector<char> fit;
 };
 
 struct Registration {
