@@ -7,6 +7,7 @@
 //
 //   build/bin/facetransfer_accuracy [--shared DIR] [--methods registration,vertex,cluster]
 //                                   [--cases a,b] [--variants plain,stretch,stretch-xy,noise,refined] [--noise-seed N]
+//                                   [--noise-only k,..]  (key points the noise moves: 0-13 landmarks, 14 forehead, 15 chin)
 //                                   [--stiffness-start A] [--stiffness-end A] [--steps N]
 //                                   [--iterations N] [--landmark-weight W] [--motion-scale similarity|affine|auto]
 #include "facetransfer/base_model.h"
@@ -15,6 +16,7 @@
 #include "facetransfer/transfer.h"
 #include "refine.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -82,6 +84,10 @@ Case stretched(const Case& in, const Vec3& factors, const std::string& tag) {
   return c;
 }
 
+// Key points moved by the noise variant (0-13 landmarks, 14 forehead, 15
+// chin); empty for all.
+std::vector<int> gNoiseOnly;
+
 // Every landmark and scale point moved to a vertex about 3 mm away (3 mm on
 // the ICT base's 146 mm face length, scaled to the target).
 Case noisy(const Case& in, unsigned seed) {
@@ -99,9 +105,14 @@ Case noisy(const Case& in, unsigned seed) {
     if (ring.empty()) return v;
     return ring[std::uniform_int_distribution<size_t>(0, ring.size() - 1)(rng)];
   };
-  for (int& v : c.lms.vertex) v = move(v);
-  c.lms.forehead = move(c.lms.forehead);
-  c.lms.chin = move(c.lms.chin);
+  // Every point draws, so that --noise-only leaves the others' draws as they are.
+  auto maybe = [&](int v, size_t k) {
+    const int moved = move(v);
+    return gNoiseOnly.empty() || std::count(gNoiseOnly.begin(), gNoiseOnly.end(), static_cast<int>(k)) ? moved : v;
+  };
+  for (size_t k = 0; k < c.lms.vertex.size(); ++k) c.lms.vertex[k] = maybe(c.lms.vertex[k], k);
+  c.lms.forehead = maybe(c.lms.forehead, 14);
+  c.lms.chin = maybe(c.lms.chin, 15);
   return c;
 }
 
@@ -197,11 +208,13 @@ int main(int argc, char** argv) {
     else if (a == "--dead-zone") gTuning.registration.motionDeadZone = std::stod(v);
     else if (a == "--full-at") gTuning.registration.motionFullAt = std::stod(v);
     else if (a == "--raw-map") gRawMap = v == "on";
+    else if (a == "--noise-only")
+      for (const auto& k : split(v)) gNoiseOnly.push_back(std::stoi(k));
     else if (a == "--noise-seed") gNoiseSeed = static_cast<unsigned>(std::stoul(v));
     else if (a == "--motion-scale")
       gTuning.motionScale = v == "similarity" ? MotionScale::Similarity : v == "affine" ? MotionScale::Affine : MotionScale::Auto;
     else {
-      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,noise,refined] [--noise-seed N]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,noise,refined] [--noise-seed N] [--noise-only k,..] [--fit-reach R]\n", argv[0]);
       return 2;
     }
   }
