@@ -292,6 +292,10 @@ void GuiTest::hoverIsThrottled() {
   const ft::Points& tpos = w_->project()->target()->positions;
   const QPoint a = widgetPos(tv, tpos[size_t(targetPts_[2 + ft::lm::LeftCheek])]);
   const QPoint b = widgetPos(tv, tpos[size_t(targetPts_[2 + ft::lm::RightCheek])]);
+  // Let what the previous test left behind (a hover timer, the highlight's
+  // clearing render) finish first: only this burst's renders may count.
+  QTest::qWait(3 * MeshView::kHoverIntervalMs);
+  QTRY_VERIFY_WITH_TIMEOUT(!bv->renderPending() && !tv->renderPending(), 2000);
   QSignalSpy hovered(tv, &MeshView::vertexHovered);
   int baseRenders = 0;
   auto cb = vtkSmartPointer<vtkCallbackCommand>::New();
