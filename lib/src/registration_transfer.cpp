@@ -16,6 +16,11 @@ namespace ft {
 namespace {
 // Key points are the 14 landmarks, then the forehead and chin scale points.
 constexpr size_t kForehead = 14, kChin = 15;
+
+// Forehead to chin: the unit of the reaches below.
+double faceLength(const Points& x, const std::vector<int>& keys) {
+  return (x[static_cast<size_t>(keys[kForehead])] - x[static_cast<size_t>(keys[kChin])]).norm();
+}
 }  // namespace
 
 void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangulation& tt,
@@ -38,7 +43,7 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   // the lips and lids are close there, and only there.
   auto sides = [&](const Points& x, const std::vector<std::array<int, 3>>& face, const PieceSplit& pieces,
                    const std::vector<int>& keys) {
-    const double reach = 0.02 * (x[static_cast<size_t>(keys[kForehead])] - x[static_cast<size_t>(keys[kChin])]).norm();
+    const double reach = 0.02 * faceLength(x, keys);
     return openingSides(x, face, pieces.representative, keys, reach);
   };
   RegistrationInput b, t;
@@ -55,8 +60,7 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   auto fitArea = [&](const Points& x, const Regions& regions, const std::vector<int>& keys) {
     std::vector<char> in;
     if (settings_.registration.fitReach <= 0) return in;
-    const double reach = settings_.registration.fitReach *
-                         (x[static_cast<size_t>(keys[kForehead])] - x[static_cast<size_t>(keys[kChin])]).norm();
+    const double reach = settings_.registration.fitReach * faceLength(x, keys);
     in.resize(x.size());
     for (size_t v = 0; v < x.size(); ++v) in[v] = regions.label[v] >= 0 && regions.distance[v] <= reach;
     return in;
@@ -107,8 +111,7 @@ void TransferSetup::carryPieces(const PieceSplit& basePieces, const PieceSplit& 
                                 const Points& targetPositions) {
   const size_t m = targetCount_;
   if (targetPieces.faceVertexCount() == m && basePieces.faceVertexCount() == baseCount_) return;
-  const double scale = (targetCommon_[static_cast<size_t>(targetKeyPoints_[kForehead])] -
-                        targetCommon_[static_cast<size_t>(targetKeyPoints_[kChin])]).norm();
+  const double scale = faceLength(targetCommon_, targetKeyPoints_);
   // Covered: on the face and under the fitted base. Lashes glued to a lid and
   // a mouth socket the base lacks are on the face but not covered.
   std::vector<char> covered(m, 0);
