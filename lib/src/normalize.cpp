@@ -38,6 +38,13 @@ Points Frame::toCommon(const Points& p) const {
   return out;
 }
 
+Eigen::Matrix3d kabschRotation(const Eigen::Matrix3d& H) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d fix = Eigen::Matrix3d::Identity();
+  fix(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  return svd.matrixU() * fix * svd.matrixV().transpose();
+}
+
 Frame baseFrame(const Points& base, const Landmarks& lms) {
   Frame f;
   f.scale = scaleFactor(base, lms);
@@ -51,16 +58,11 @@ Frame targetFrame(const Points& target, const Landmarks& tl, const Points& base,
   f.scale = scaleFactor(target, tl);
   const auto tk = keyPoints(target, tl), bk = keyPoints(base, bl);
   f.centre = centroid(tk);
-  // Kabsch: the rotation R minimizing sum |R t_i - b_i|^2 over the centred,
-  // scaled key points; the determinant sign keeps it a proper rotation, so a
-  // mirrored landmark set is not silently accepted as a reflection.
+  // The rotation best taking the centred, scaled key points onto the base's.
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
   for (size_t i = 0; i < tk.size(); ++i)
-    H += (f.scale * (tk[i] - f.centre)) * (bf.scale * (bk[i] - bf.centre)).transpose();
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
-  f.R = svd.matrixV() * D * svd.matrixU().transpose();
+    H += (bf.scale * (bk[i] - bf.centre)) * (f.scale * (tk[i] - f.centre)).transpose();
+  f.R = kabschRotation(H);
   {
     double num = 0, den = 0;
     for (size_t i = 0; i < tk.size(); ++i) {

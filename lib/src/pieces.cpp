@@ -1,9 +1,9 @@
 // Several pieces (issue 6): see pieces.h for the rules.
 #include "pieces.h"
 
+#include "facetransfer/normalize.h"
 #include "surface_index.h"
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -55,10 +55,7 @@ Rigid kabsch(const Points& p, const std::vector<int>& ids, const Points& d, cons
     const auto v = static_cast<size_t>(ids[i]);
     H += w[i] * (p[v] + d[v] - r.to) * (p[v] - r.from).transpose();
   }
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d fix = Eigen::Matrix3d::Identity();
-  fix(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  r.R = svd.matrixU() * fix * svd.matrixV().transpose();
+  r.R = kabschRotation(H);
   return r;
 }
 

@@ -24,6 +24,11 @@ struct Frame {
   Points toCommon(const Points& p) const;
 };
 
+/// Kabsch: the proper rotation R minimizing sum |R a_i - b_i|^2 over centred
+/// pairs, from H = sum b_i a_i^T. The determinant is kept at +1, so a
+/// mirrored set is not silently matched by a reflection.
+Eigen::Matrix3d kabschRotation(const Eigen::Matrix3d& H);
+
 /// The base frame: scaled about the centroid of its landmarks, no rotation.
 Frame baseFrame(const Points& base, const Landmarks& lms);
 
