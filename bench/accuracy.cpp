@@ -205,6 +205,8 @@ int main(int argc, char** argv) {
     else if (a == "--landmark-decay") gTuning.registration.landmarkDecay = std::stod(v);
     else if (a == "--lid-share") gTuning.registration.lidLandmarkShare = std::stod(v);
     else if (a == "--fit-reach") gTuning.registration.fitReach = std::stod(v);
+    else if (a == "--goal-normal-weight") gTuning.registration.goalNormalWeight = std::stod(v);
+    else if (a == "--fit-rotation-share") gTuning.registration.fitRotationShare = std::stod(v);
     else if (a == "--dead-zone") gTuning.registration.motionDeadZone = std::stod(v);
     else if (a == "--full-at") gTuning.registration.motionFullAt = std::stod(v);
     else if (a == "--raw-map") gRawMap = v == "on";
@@ -214,7 +216,7 @@ int main(int argc, char** argv) {
     else if (a == "--motion-scale")
       gTuning.motionScale = v == "similarity" ? MotionScale::Similarity : v == "affine" ? MotionScale::Affine : MotionScale::Auto;
     else {
-      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,noise,refined] [--noise-seed N] [--noise-only k,..] [--fit-reach R]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,noise,refined] [--noise-seed N] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S]\n", argv[0]);
       return 2;
     }
   }

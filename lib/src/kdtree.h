@@ -80,6 +80,50 @@ private:
   std::unique_ptr<Tree> tree_;
 };
 
+/// A kd-tree over points with normals, searched by
+/// |p - q|^2 + w^2 |n - m|^2: the nearest point that also faces the same way.
+class OrientedPointTree {
+public:
+  OrientedPointTree(const Points& pts, const Points& normals, const std::vector<int>& ids, double w)
+      : w_(w), ids_(ids) {
+    cloud_.pts.reserve(ids.size());
+    for (int id : ids) {
+      Vec6 x;
+      x << pts[static_cast<size_t>(id)], w * normals[static_cast<size_t>(id)];
+      cloud_.pts.push_back(x);
+    }
+    if (!cloud_.pts.empty())
+      tree_ = std::make_unique<Tree>(6, cloud_, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  }
+  OrientedPointTree(const OrientedPointTree&) = delete;  // the tree keeps a reference to cloud_
+  OrientedPointTree& operator=(const OrientedPointTree&) = delete;
+
+  /// The nearest point's id, or -1 when the tree is empty.
+  int nearest(const Vec3& p, const Vec3& n) const {
+    if (!tree_) return -1;
+    Vec6 q;
+    q << p, w_ * n;
+    uint32_t idx = 0;
+    double d2 = 0;
+    return tree_->knnSearch(q.data(), 1, &idx, &d2) == 1 ? ids_[idx] : -1;
+  }
+
+private:
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  struct Cloud {
+    std::vector<Vec6, Eigen::aligned_allocator<Vec6>> pts;
+    size_t kdtree_get_point_count() const { return pts.size(); }
+    double kdtree_get_pt(size_t i, size_t d) const { return pts[i][static_cast<int>(d)]; }
+    template <class BBox>
+    bool kdtree_get_bbox(BBox&) const { return false; }
+  };
+  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 6>;
+  double w_;
+  std::vector<int> ids_;
+  Cloud cloud_;
+  std::unique_ptr<Tree> tree_;
+};
+
 /// Closest point on triangle abc to p, as barycentric weights (Ericson,
 /// Real-Time Collision Detection §5.1.5).
 std::array<double, 3> closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);

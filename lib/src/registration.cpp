@@ -1,8 +1,9 @@
 // Non-rigid registration of the base onto the target (issue 7, step 1).
 //
 // Unknowns: a displacement U_i per base vertex. Each iteration minimises
-//   alpha * sum_edges |U_i - U_j|^2                     (membrane stiffness)
-// + sum_base   w_i |B_i + U_i - c_i|^2                  (base -> closest target point)
+//   alpha * sum_i |U_i - mean of its neighbours' U|^2   (bending stiffness)
+// + sum_base   w_i |B_i + U_i - c_i|^2                  (base -> target: closest point,
+//                                                         then nearest vertex by position and normal)
 // + sum_target w_j |sum_k l_k (B_k + U_k) - T_j|^2      (target -> closest fitted-base point)
 // + beta  * sum_landmarks |B_l + U_l - T_l|^2
 // + gamma * sum_base boundary |B_i + U_i - b_i|^2       (openings onto openings)
@@ -15,6 +16,7 @@
 #include "facetransfer/error.h"
 #include "facetransfer/landmarks.h"
 #include "parallel.h"
+#include "kdtree.h"
 #include "surface_index.h"
 
 #include <Eigen/Sparse>
@@ -318,6 +320,27 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   }
   const Points B0 = X;  // the affinely aligned base: rest of the non-rigid stage
 
+  // Stage 2's goals: the target vertices nearest in position and normal.
+  // The base's normals are the affine fit's, fixed for the whole stage: the
+  // bent fit's own would follow the target wherever it slid to.
+  const Points restNormals = vertexNormals(B0, btris);
+  std::vector<int> goalIds;
+  for (size_t j = 0; j < m; ++j)
+    if (targetPulls[j]) goalIds.push_back(static_cast<int>(j));
+  const OrientedPointTree goalTree(T, targetNormals, goalIds, std::max(prm.goalNormalWeight, 0.0));
+  // A goal replaces the closest point only on the same side of every seam
+  // and as near as the matches kept.
+  auto useVertexGoals = [&] {
+    if (prm.goalNormalWeight < 0) return;
+    parallelFor(n, [&](size_t i) {
+      if (!bOk[i]) return;
+      const int j = goalTree.nearest(X[i], restNormals[i]);
+      if (j < 0 || tSide[static_cast<size_t>(j)] != bSide[i]) return;
+      const Vec3& goal = T[static_cast<size_t>(j)];
+      if ((goal - bh[i].point).squaredNorm() <= reject * reject) bh[i].point = goal;
+    }, 512);
+  };
+
   // Stage 2: a displacement per vertex under a bending stiffness that
   // loosens step by step (the loop below).
   for (int step = 0; step < steps; ++step) {
@@ -327,6 +350,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     for (int it = 0; it < prm.iterationsPerStep; ++it) {
       report(progress, "registration", 0.2 + 0.8 * (step * prm.iterationsPerStep + it) / total);
       findMatches(false);
+      useVertexGoals();
       Eigen::MatrixXd rhs(static_cast<Eigen::Index>(n), 3);
       for (size_t i = 0; i < n; ++i)
         rhs.row(static_cast<Eigen::Index>(i)) = dataWeight[i] * ((bOk[i] ? bh[i].point : X[i]) - B0[i]).transpose();

@@ -3,10 +3,12 @@
 #include "facetransfer/transfer.h"
 
 #include "facetransfer/landmarks.h"
+#include "facetransfer/normalize.h"
 #include "facetransfer/threads.h"
 #include "pieces.h"
 #include "surface_index.h"
 
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <future>
@@ -86,17 +88,18 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
 
   correspondence_ = std::move(r.targetToBase);
   fittedBase_ = std::move(r.fittedBase);
-  // The rotation stays the landmarks' (the whole-surface fit tilts it by a
-  // degree or two where the identities differ, which costs more than it
-  // gains); the registration contributes only its stretch, the symmetric
-  // factor of its linear map.
+  // The registration contributes the stretch, the symmetric factor of its
+  // linear map, and a share of its key points' rotation. Its whole linear
+  // map's rotation would tilt the motion by a degree or two where the
+  // identities differ (shear read as rotation), which costs more than it gains.
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(r.linear, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::Matrix3d stretch = svd.matrixV() * svd.singularValues().asDiagonal() * svd.matrixV().transpose();
+  const Eigen::Matrix3d turn = keyPointTurn(settings_.registration.fitRotationShare);
   switch (settings_.motionScale) {
     case MotionScale::Similarity: break;
-    case MotionScale::Affine: baseToTarget_ = baseToTarget_ * stretch; break;
+    case MotionScale::Affine: baseToTarget_ = baseToTarget_ * turn * stretch; break;
     case MotionScale::Auto:
-      baseToTarget_ = shapeAwareMotion(baseToTarget_ * stretch, settings_.registration.motionDeadZone,
+      baseToTarget_ = shapeAwareMotion(baseToTarget_ * turn * stretch, settings_.registration.motionDeadZone,
                                        settings_.registration.motionFullAt);
       break;
   }
@@ -104,6 +107,22 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   carryPieces(basePieces, targetPieces, bt, tt, targetFace, targetPositions);
 
   mapFromCorrespondence();
+}
+
+Eigen::Matrix3d TransferSetup::keyPointTurn(double share) const {
+  Vec3 from = Vec3::Zero(), to = Vec3::Zero();
+  for (int k : baseKeyPoints_) {
+    from += baseCommon_[static_cast<size_t>(k)];
+    to += fittedBase_[static_cast<size_t>(k)];
+  }
+  const auto count = static_cast<double>(baseKeyPoints_.size());
+  from /= count;
+  to /= count;
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  for (int k : baseKeyPoints_)
+    H += (fittedBase_[static_cast<size_t>(k)] - to) * (baseCommon_[static_cast<size_t>(k)] - from).transpose();
+  const Eigen::AngleAxisd whole(kabschRotation(H));
+  return Eigen::AngleAxisd(share * whole.angle(), whole.axis()).toRotationMatrix();
 }
 
 void TransferSetup::carryPieces(const PieceSplit& basePieces, const PieceSplit& targetPieces, const Triangulation& bt,

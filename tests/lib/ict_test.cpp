@@ -125,11 +125,16 @@ TEST_P(IctCases, RegistrationMeetsIssue7OnPooledBlinksAndJaw) {
   EXPECT_LE(eRelOf(r, "jawOpen"), 0.08);
 }
 
+// Draws 5 and 8 are the ones that moved dev_dense_id most (+0.012 each
+// before the fit's vertex goals and key-point turn), 7 an average one.
 TEST_P(IctCases, RegistrationBarelyMovesWhenEveryLandmarkIsOff3mm) {
   const double clean = runCase(GetParam().name, registrationSettings()).pooled.eRel;
-  const double noisy = runCase(GetParam().name, registrationSettings(), 7).pooled.eRel;
-  std::printf("%s registration: pooled E_rel %.3f, with landmarks moved ~3 mm %.3f\n", GetParam().name, clean, noisy);
-  EXPECT_LT(std::abs(noisy - clean), 0.01);
+  for (const unsigned seed : {5u, 7u, 8u}) {
+    const double noisy = runCase(GetParam().name, registrationSettings(), seed).pooled.eRel;
+    std::printf("%s registration: pooled E_rel %.3f, with landmarks moved ~3 mm (draw %u) %.3f\n", GetParam().name,
+                clean, seed, noisy);
+    EXPECT_LT(std::abs(noisy - clean), 0.01) << "draw " << seed;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, IctCases,

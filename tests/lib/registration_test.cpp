@@ -377,3 +377,4 @@ TEST(Registration, ANeckOutsideTheFitAreaFollowsTheFace) {
   EXPECT_LT(stretch, 1.5);
   }
 }
+

@@ -71,8 +71,30 @@ struct RegistrationParams {
   size_t affineTargetSamples = 20000;
   /// Displacement sizing for MotionScale::Auto (see shapeAwareMotion).
   double motionDeadZone = 0.06, motionFullAt = 0.12;
+  /// The motion's rotation (TransferSetup): the landmarks' (Kabsch), turned
+  /// by this share of the rotation that takes the base's key points onto
+  /// where the fit put them. The fit holds a misplaced landmark back a
+  /// little, so its key points turn less with the landmarks' noise, but
+  /// they also carry the identities' differences, which the landmarks'
+  /// rotation mostly averages out. With the vertex goals, ICT pooled E_rel
+  /// 0.030/0.042/0.032 -> 0.029/0.042/0.031 and the worst noise rise 0.010
+  /// -> 0.008 (share 1: remesh 0.032 and rise 0.007 on the four worst draws).
+  double fitRotationShare = 0.5;
   /// Closest points whose normals differ by more than this are ignored.
   double maxNormalAngleDeg = 60;
+  /// In the non-rigid stage a base vertex's goal is a target vertex: the
+  /// one nearest in position and normal (|p - q|^2 + w^2 |n - m|^2, w this
+  /// weight in common-frame units, the base's normal taken from the
+  /// affinely fitted base, so before any bending). A closest surface point
+  /// only says how far off the surface a vertex is, so nothing but the
+  /// landmarks held the fit along it, and misplaced landmarks dragged it
+  /// there; a vertex goal also says where along the surface a point
+  /// belongs. ICT cases (remesh/dense/moved), pooled E_rel
+  /// 0.032/0.041/0.035 -> 0.030/0.042/0.032 and the worst rise under 3 mm
+  /// landmark noise (ten draws) 0.012 -> 0.010 (w = 0: 0.031/0.042/0.033,
+  /// rise 0.012); the dense target's brows lose (0.076 -> 0.100).
+  /// Negative: closest surface points.
+  double goalNormalWeight = 0.3;
   /// The fit area (TransferSetup): the vertices within this many face
   /// lengths (forehead to chin) of a landmark along the surface; 0 for all.
   /// The back of a head differs between identities and says nothing about
