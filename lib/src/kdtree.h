@@ -8,10 +8,20 @@
 
 namespace ft {
 
+// nanoflann's view of a vector of fixed-size Eigen points.
+template <class Vec>
+struct KdCloud {
+  std::vector<Vec> pts;
+  size_t kdtree_get_point_count() const { return pts.size(); }
+  double kdtree_get_pt(size_t i, size_t d) const { return pts[i][static_cast<int>(d)]; }
+  template <class BBox>
+  bool kdtree_get_bbox(BBox&) const { return false; }
+};
+
 class PointTree {
 public:
   /// Indexes the given points (copied), remembering each one's id.
-  PointTree(Points pts, std::vector<int> ids) : cloud_{std::move(pts), std::move(ids)} {
+  PointTree(Points pts, std::vector<int> ids) : cloud_{std::move(pts)}, ids_(std::move(ids)) {
     if (!cloud_.pts.empty())
       tree_ = std::make_unique<Tree>(3, cloud_, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   }
@@ -28,7 +38,7 @@ public:
     std::vector<uint32_t> large(k > 16 ? k : 0);
     uint32_t* idx = k > 16 ? large.data() : small;
     const size_t found = tree_->knnSearch(q.data(), k, idx, d2);
-    for (size_t i = 0; i < found; ++i) ids[i] = cloud_.ids[idx[i]];
+    for (size_t i = 0; i < found; ++i) ids[i] = ids_[idx[i]];
     return found;
   }
   /// As nearest, over the points whose id `keep(id)` accepts: the same as
@@ -42,10 +52,10 @@ public:
     uint32_t* idx = k > 16 ? large.data() : small;
     nanoflann::KNNResultSet<double, uint32_t> inner(k);
     inner.init(idx, d2);
-    Filtered<Keep> result{inner, cloud_.ids, keep};
+    Filtered<Keep> result{inner, ids_, keep};
     tree_->findNeighbors(result, q.data(), nanoflann::SearchParams());
     const size_t found = inner.size();
-    for (size_t i = 0; i < found; ++i) ids[i] = cloud_.ids[idx[i]];
+    for (size_t i = 0; i < found; ++i) ids[i] = ids_[idx[i]];
     return found;
   }
   int nearest(const Vec3& q) const {
@@ -67,16 +77,10 @@ private:
     size_t size() const { return inner.size(); }
     bool addPoint(double dist, uint32_t index) { return !keep(ids[index]) || inner.addPoint(dist, index); }
   };
-  struct Cloud {
-    Points pts;
-    std::vector<int> ids;
-    size_t kdtree_get_point_count() const { return pts.size(); }
-    double kdtree_get_pt(size_t i, size_t d) const { return pts[i][static_cast<int>(d)]; }
-    template <class BBox>
-    bool kdtree_get_bbox(BBox&) const { return false; }
-  };
+  using Cloud = KdCloud<Vec3>;
   using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 3>;
   Cloud cloud_;
+  std::vector<int> ids_;
   std::unique_ptr<Tree> tree_;
 };
 
@@ -110,13 +114,7 @@ public:
 
 private:
   using Vec6 = Eigen::Matrix<double, 6, 1>;
-  struct Cloud {
-    std::vector<Vec6, Eigen::aligned_allocator<Vec6>> pts;
-    size_t kdtree_get_point_count() const { return pts.size(); }
-    double kdtree_get_pt(size_t i, size_t d) const { return pts[i][static_cast<int>(d)]; }
-    template <class BBox>
-    bool kdtree_get_bbox(BBox&) const { return false; }
-  };
+  using Cloud = KdCloud<Vec6>;
   using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 6>;
   double w_;
   std::vector<int> ids_;
