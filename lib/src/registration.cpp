@@ -15,8 +15,8 @@
 
 #include "facetransfer/error.h"
 #include "facetransfer/landmarks.h"
-#include "parallel.h"
 #include "kdtree.h"
+#include "parallel.h"
 #include "surface_index.h"
 
 #include <Eigen/Sparse>
@@ -325,13 +325,13 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   // bent fit's own would follow the target wherever it slid to.
   const Points restNormals = vertexNormals(B0, btris);
   std::vector<int> goalIds;
-  for (size_t j = 0; j < m; ++j)
+  for (size_t j = 0; j < m && prm.goalNormalWeight >= 0; ++j)
     if (targetPulls[j]) goalIds.push_back(static_cast<int>(j));
   const OrientedPointTree goalTree(T, targetNormals, goalIds, std::max(prm.goalNormalWeight, 0.0));
   // A goal replaces the closest point only on the same side of every seam
   // and as near as the matches kept.
   auto useVertexGoals = [&] {
-    if (prm.goalNormalWeight < 0) return;
+    if (goalIds.empty()) return;
     parallelFor(n, [&](size_t i) {
       if (!bOk[i]) return;
       const int j = goalTree.nearest(X[i], restNormals[i]);
