@@ -45,6 +45,13 @@ Eigen::Matrix3d kabschRotation(const Eigen::Matrix3d& H) {
   return svd.matrixU() * fix * svd.matrixV().transpose();
 }
 
+Eigen::Matrix3d kabschRotation(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  const Vec3 ca = centroid(a), cb = centroid(b);
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  for (size_t i = 0; i < a.size(); ++i) H += (b[i] - cb) * (a[i] - ca).transpose();
+  return kabschRotation(H);
+}
+
 Frame baseFrame(const Points& base, const Landmarks& lms) {
   Frame f;
   f.scale = scaleFactor(base, lms);
@@ -58,11 +65,7 @@ Frame targetFrame(const Points& target, const Landmarks& tl, const Points& base,
   f.scale = scaleFactor(target, tl);
   const auto tk = keyPoints(target, tl), bk = keyPoints(base, bl);
   f.centre = centroid(tk);
-  // The rotation best taking the centred, scaled key points onto the base's.
-  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-  for (size_t i = 0; i < tk.size(); ++i)
-    H += (bf.scale * (bk[i] - bf.centre)) * (f.scale * (tk[i] - f.centre)).transpose();
-  f.R = kabschRotation(H);
+  f.R = kabschRotation(tk, bk);  // scaling either set turns nothing
   {
     double num = 0, den = 0;
     for (size_t i = 0; i < tk.size(); ++i) {

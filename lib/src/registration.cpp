@@ -323,10 +323,12 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   // Stage 2's goals: the target vertices nearest in position and normal.
   // The base's normals are the affine fit's, fixed for the whole stage: the
   // bent fit's own would follow the target wherever it slid to.
-  const Points restNormals = vertexNormals(B0, btris);
+  const bool vertexGoals = prm.goalNormalWeight >= 0;
+  const Points restNormals = vertexGoals ? vertexNormals(B0, btris) : Points{};
   std::vector<int> goalIds;
-  for (size_t j = 0; j < m && prm.goalNormalWeight >= 0; ++j)
-    if (targetPulls[j]) goalIds.push_back(static_cast<int>(j));
+  if (vertexGoals)
+    for (size_t j = 0; j < m; ++j)
+      if (targetPulls[j]) goalIds.push_back(static_cast<int>(j));
   const OrientedPointTree goalTree(T, targetNormals, goalIds, std::max(prm.goalNormalWeight, 0.0));
   // A goal replaces the closest point only on the same side of every seam
   // and as near as the matches kept.

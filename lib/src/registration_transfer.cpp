@@ -110,18 +110,12 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
 }
 
 Eigen::Matrix3d TransferSetup::keyPointTurn(double share) const {
-  Vec3 from = Vec3::Zero(), to = Vec3::Zero();
+  std::vector<Vec3> base, fitted;
   for (int k : baseKeyPoints_) {
-    from += baseCommon_[static_cast<size_t>(k)];
-    to += fittedBase_[static_cast<size_t>(k)];
+    base.push_back(baseCommon_[static_cast<size_t>(k)]);
+    fitted.push_back(fittedBase_[static_cast<size_t>(k)]);
   }
-  const auto count = static_cast<double>(baseKeyPoints_.size());
-  from /= count;
-  to /= count;
-  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-  for (int k : baseKeyPoints_)
-    H += (fittedBase_[static_cast<size_t>(k)] - to) * (baseCommon_[static_cast<size_t>(k)] - from).transpose();
-  const Eigen::AngleAxisd whole(kabschRotation(H));
+  const Eigen::AngleAxisd whole(kabschRotation(base, fitted));
   return Eigen::AngleAxisd(share * whole.angle(), whole.axis()).toRotationMatrix();
 }
 

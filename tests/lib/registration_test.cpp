@@ -377,4 +377,3 @@ TEST(Registration, ANeckOutsideTheFitAreaFollowsTheFace) {
   EXPECT_LT(stretch, 1.5);
   }
 }
-

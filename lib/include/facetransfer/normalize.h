@@ -28,6 +28,8 @@ struct Frame {
 /// pairs, from H = sum b_i a_i^T. The determinant is kept at +1, so a
 /// mirrored set is not silently matched by a reflection.
 Eigen::Matrix3d kabschRotation(const Eigen::Matrix3d& H);
+/// The same for two point lists of equal length, each about its centroid.
+Eigen::Matrix3d kabschRotation(const std::vector<Vec3>& a, const std::vector<Vec3>& b);
 
 /// The base frame: scaled about the centroid of its landmarks, no rotation.
 Frame baseFrame(const Points& base, const Landmarks& lms);
