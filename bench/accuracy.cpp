@@ -2,18 +2,21 @@
 // (../shared/data/ict/targets), per expression group, and on harder variants
 // of each case made here: the target stretched along one axis (its truth
 // stretched with it), and every target landmark moved ~3 mm along the
-// surface; optionally ("refined") the target subdivided to 4x its vertices.
+// surface; optionally ("refined") the target subdivided to 4x its vertices,
+// or ("coarse") decimated to --coarse-vertices.
 // Prints one row per case, variant and method. Not part of ctest.
 //
 //   build/bin/facetransfer_accuracy [--shared DIR] [--methods registration,vertex,cluster]
-//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,noise,refined] [--noise-seed N]
+//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,noise,refined,coarse,coarse-even,zup,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR]
 //                                   [--noise-only k,..]  (key points the noise moves: 0-13 landmarks, 14 forehead, 15 chin)
 //                                   [--stiffness-start A] [--stiffness-end A] [--steps N]
 //                                   [--iterations N] [--landmark-weight W] [--motion-scale similarity|affine|auto]
 #include "facetransfer/base_model.h"
 #include "facetransfer/eval.h"
 #include "facetransfer/io.h"
+#include "facetransfer/landmarks.h"
 #include "facetransfer/transfer.h"
+#include "coarsen.h"
 #include "refine.h"
 
 #include <algorithm>
@@ -84,6 +87,26 @@ Case stretched(const Case& in, const Vec3& factors, const std::string& tag) {
   return c;
 }
 
+// x -> s R x + t on the neutral and on every truth shape: another DCC's
+// frame and units. "zup": Blender's Z-up in metres (the face's +y becomes
+// +z, x 0.01) and turned 180 degrees about the new up (facing -y), and moved
+// off the origin by half a metre.
+Case reframed(const Case& in, const Eigen::Matrix3d& R, double s, const Vec3& t, const std::string& tag) {
+  Case c = in;
+  c.name += "+" + tag;
+  auto f = [&](Points& pts) {
+    for (Vec3& p : pts) p = s * (R * p) + t;
+  };
+  f(c.target.positions);
+  for (auto& [name, x] : c.truth) f(x);
+  return c;
+}
+
+Case zUp(const Case& in) {
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(M_PI, Vec3::UnitZ()) * Eigen::AngleAxisd(M_PI / 2, Vec3::UnitX())).toRotationMatrix();
+  return reframed(in, R, 0.01, Vec3(0.3, -0.5, 0.1), "zup");
+}
+
 // Key points moved by the noise variant (0-13 landmarks, 14 forehead, 15
 // chin); empty for all.
 std::vector<int> gNoiseOnly;
@@ -129,11 +152,53 @@ Case refined(const Case& in) {
   return c;
 }
 
+// The target decimated to about gCoarseVertices vertices (bench/coarsen.h),
+// as a game or crowd head is coarser than the ICT cases. The landmarks and
+// scale points are kept; every kept vertex keeps its truth and mask bit.
+size_t gCoarseVertices = 2500;
+
+Case coarse(const Case& in, bool uniform) {
+  Case c = in;
+  c.name += uniform ? "+coarse-even" : "+coarse";
+  std::vector<int> keep(in.lms.vertex.begin(), in.lms.vertex.end());
+  keep.push_back(in.lms.forehead);
+  keep.push_back(in.lms.chin);
+  const bench::Coarse k = bench::decimate(in.target, gCoarseVertices, keep, uniform);
+  c.target = k.mesh;
+  for (int& v : c.lms.vertex) v = k.newIndex[static_cast<size_t>(v)];
+  c.lms.forehead = k.newIndex[static_cast<size_t>(in.lms.forehead)];
+  c.lms.chin = k.newIndex[static_cast<size_t>(in.lms.chin)];
+  c.mask.clear();
+  for (int v : k.original) c.mask.push_back(in.mask[static_cast<size_t>(v)]);
+  for (auto& [name, t] : c.truth) {
+    Points kept;
+    for (int v : k.original) kept.push_back(t[static_cast<size_t>(v)]);
+    t = kept;
+  }
+  return c;
+}
+
 struct Score {
   double err = 0, motion = 0;
   void add(double e, double m) { err += e, motion += m; }
   double eRel() const { return motion > 0 ? err / motion : 0; }
 };
+
+// --dump DIR: each variant case written as a case folder (neutral.obj,
+// landmarks.json, face_mask.txt, truth/), so the CLI's transfer and eval
+// (and its heatmap) can look at it.
+std::string gDump;
+
+void dump(const Case& c) {
+  const fs::path dir = fs::path(gDump) / c.name;
+  fs::create_directories(dir / "truth");
+  writeObj((dir / "neutral.obj").string(), c.target, c.target.positions);
+  writeLandmarks((dir / "landmarks.json").string(), c.lms);
+  writeFileAtomic((dir / "face_mask.txt").string(), [&](std::ostream& o) {
+    for (char m : c.mask) o << (m ? 1 : 0) << '\n';
+  });
+  for (const auto& [name, t] : c.truth) writeObj((dir / "truth" / (name + ".obj")).string(), c.target, t);
+}
 
 Settings gTuning;
 bool gRawMap = false;  // registration parameters from the command line
@@ -205,6 +270,7 @@ int main(int argc, char** argv) {
     else if (a == "--landmark-decay") gTuning.registration.landmarkDecay = std::stod(v);
     else if (a == "--lid-share") gTuning.registration.lidLandmarkShare = std::stod(v);
     else if (a == "--fit-reach") gTuning.registration.fitReach = std::stod(v);
+    else if (a == "--boundary-weight") gTuning.registration.boundaryWeight = std::stod(v);
     else if (a == "--goal-normal-weight") gTuning.registration.goalNormalWeight = std::stod(v);
     else if (a == "--fit-rotation-share") gTuning.registration.fitRotationShare = std::stod(v);
     else if (a == "--dead-zone") gTuning.registration.motionDeadZone = std::stod(v);
@@ -212,11 +278,13 @@ int main(int argc, char** argv) {
     else if (a == "--raw-map") gRawMap = v == "on";
     else if (a == "--noise-only")
       for (const auto& k : split(v)) gNoiseOnly.push_back(std::stoi(k));
+    else if (a == "--dump") gDump = v;
+    else if (a == "--coarse-vertices") gCoarseVertices = std::stoul(v);
     else if (a == "--noise-seed") gNoiseSeed = static_cast<unsigned>(std::stoul(v));
     else if (a == "--motion-scale")
       gTuning.motionScale = v == "similarity" ? MotionScale::Similarity : v == "affine" ? MotionScale::Affine : MotionScale::Auto;
     else {
-      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,noise,refined] [--noise-seed N] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,noise,refined,coarse,coarse-even,zup,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S]\n", argv[0]);
       return 2;
     }
   }
@@ -235,12 +303,25 @@ int main(int argc, char** argv) {
       const Case c = loadCase(ict + "/targets/" + name);
       for (const auto& variant : variants) {
         // "stretch": longer, not wider (the example); "stretch-xy":
-        // narrower and longer at once, where identity and stretch mix.
-        const Case v = variant == "stretch"      ? stretched(c, Vec3(1.0, 1.2, 1.0), variant)
-                       : variant == "stretch-xy" ? stretched(c, Vec3(0.92, 1.18, 1.0), variant)
-                       : variant == "noise"      ? noisy(c, gNoiseSeed)
-                       : variant == "refined"    ? refined(c)
-                                                 : c;
+        // narrower and longer at once, where identity and stretch mix. A
+        // variant may chain others with '+', applied left to right
+        // ("coarse+noise": the coarse mesh's landmarks moved).
+        Case v = c;
+        std::stringstream chain(variant);
+        for (std::string step; std::getline(chain, step, '+');) {
+          if (step == "plain") continue;
+          if (step == "stretch") v = stretched(v, Vec3(1.0, 1.2, 1.0), step);
+          else if (step == "stretch-xy") v = stretched(v, Vec3(0.92, 1.18, 1.0), step);
+          else if (step == "stretch-z") v = stretched(v, Vec3(1.0, 1.0, 1.2), step);
+          else if (step == "stretch-x") v = stretched(v, Vec3(1.2, 1.0, 1.0), step);
+          else if (step == "noise") v = noisy(v, gNoiseSeed);
+          else if (step == "refined") v = refined(v);
+          else if (step == "zup") v = zUp(v);
+          else if (step == "coarse") v = coarse(v, false);
+          else if (step == "coarse-even") v = coarse(v, true);
+          else throw std::runtime_error("unknown variant '" + step + "'");
+        }
+        if (!gDump.empty()) dump(v);
         for (const auto& m : methods) run(base, bl, v, m);
       }
     }

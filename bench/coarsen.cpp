@@ -1,0 +1,104 @@
+#include "coarsen.h"
+
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <algorithm>
+#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
+#include <OpenMesh/Tools/Decimater/ModAspectRatioT.hh>
+#include <OpenMesh/Tools/Decimater/ModEdgeLengthT.hh>
+#include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
+#include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
+
+namespace ft::bench {
+namespace {
+
+struct CoarseTraits : OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+  using Normal = OpenMesh::Vec3d;
+  VertexAttributes(OpenMesh::Attributes::Status | OpenMesh::Attributes::Normal);
+  FaceAttributes(OpenMesh::Attributes::Status | OpenMesh::Attributes::Normal);
+  EdgeAttributes(OpenMesh::Attributes::Status);
+  HalfedgeAttributes(OpenMesh::Attributes::Status | OpenMesh::Attributes::PrevHalfedge);
+};
+using CoarseMesh = OpenMesh::TriMesh_ArrayKernelT<CoarseTraits>;
+
+// The quadric alone lets a boundary vertex slide onto an interior one, which
+// eats into the eye and mouth openings; a real coarse face keeps its holes,
+// and their outline. A boundary vertex may only collapse along the boundary
+// onto a neighbour, and only where the new edge passes it closely (within a
+// quarter of its length), so the openings stay smooth polygons instead of
+// growing notches.
+template <class M>
+class ModKeepBoundaryT : public OpenMesh::Decimater::ModBaseT<M> {
+ public:
+  DECIMATING_MODULE(ModKeepBoundaryT, M, KeepBoundary);
+  explicit ModKeepBoundaryT(M& m) : Base(m, true) {}
+  float collapse_priority(const CollapseInfo& ci) override {
+    const M& mesh = Base::mesh();
+    if (!mesh.is_boundary(ci.v0)) return Base::LEGAL_COLLAPSE;
+    if (!mesh.is_boundary(mesh.edge_handle(ci.v0v1))) return Base::ILLEGAL_COLLAPSE;
+    // v0's other boundary neighbour: the far end of the boundary edge at v0
+    // that is not v0 -> v1.
+    typename M::VertexHandle other;
+    for (auto h : mesh.voh_range(ci.v0))
+      if (mesh.to_vertex_handle(h) != ci.v1 && mesh.is_boundary(mesh.edge_handle(h))) other = mesh.to_vertex_handle(h);
+    if (!other.is_valid()) return Base::ILLEGAL_COLLAPSE;
+    const auto a = mesh.point(other), b = mesh.point(ci.v1), p = mesh.point(ci.v0);
+    const auto d = b - a;
+    const double len2 = d.sqrnorm();
+    const double t = len2 > 0 ? std::clamp(OpenMesh::dot(p - a, d) / len2, 0.0, 1.0) : 0.0;
+    const double off2 = (p - (a + t * d)).sqrnorm();
+    return off2 <= 0.0625 * len2 ? Base::LEGAL_COLLAPSE : Base::ILLEGAL_COLLAPSE;
+  }
+};
+
+}  // namespace
+
+Coarse decimate(const Mesh& m, size_t vertices, const std::vector<int>& keep, bool uniform) {
+  const Triangulation t = triangulate(m);
+  CoarseMesh om;
+  std::vector<CoarseMesh::VertexHandle> vh;
+  vh.reserve(m.vertexCount());
+  for (const Vec3& p : m.positions) vh.push_back(om.add_vertex(CoarseMesh::Point(p.x(), p.y(), p.z())));
+  for (const auto& tri : t.tris) om.add_face(vh[tri[0]], vh[tri[1]], vh[tri[2]]);
+  for (int v : keep) om.status(vh[v]).set_locked(true);
+  om.update_normals();
+
+  OpenMesh::Decimater::DecimaterT<CoarseMesh> dec(om);
+  OpenMesh::Decimater::ModQuadricT<CoarseMesh>::Handle quadric;
+  OpenMesh::Decimater::ModEdgeLengthT<CoarseMesh>::Handle length;
+  OpenMesh::Decimater::ModAspectRatioT<CoarseMesh>::Handle aspect;
+  OpenMesh::Decimater::ModNormalFlippingT<CoarseMesh>::Handle flips;
+  ModKeepBoundaryT<CoarseMesh>::Handle boundary;
+  if (uniform) {
+    dec.add(length);
+    dec.module(length).set_binary(false);
+  } else {
+    dec.add(quadric);
+  }
+  dec.add(aspect);
+  dec.add(flips);
+  dec.add(boundary);
+  dec.module(aspect).set_aspect_ratio(4.0);  // no slivers: a coarse mesh made by a person has none
+  dec.module(aspect).set_binary(true);
+  dec.initialize();
+  dec.decimate_to(vertices);
+
+  Coarse c;
+  c.mesh.name = m.name;
+  c.newIndex.assign(m.vertexCount(), -1);
+  for (auto v : om.vertices()) {
+    if (om.status(v).deleted()) continue;
+    c.newIndex[static_cast<size_t>(v.idx())] = static_cast<int>(c.original.size());
+    c.original.push_back(v.idx());
+    c.mesh.positions.push_back(m.positions[static_cast<size_t>(v.idx())]);
+  }
+  for (auto f : om.faces()) {
+    if (om.status(f).deleted()) continue;
+    std::vector<int> poly;
+    for (auto v : om.fv_range(f)) poly.push_back(c.newIndex[static_cast<size_t>(v.idx())]);
+    c.mesh.addPolygon(poly);
+  }
+  return c;
+}
+
+}  // namespace ft::bench

@@ -1,0 +1,26 @@
+// Mesh coarsening for the accuracy benchmark: a target decimated to fewer
+// vertices by halfedge collapses (OpenMesh's quadric decimater). A collapse
+// moves no vertex, it only removes one, so every vertex that survives is an
+// original vertex at its original position: its truth, mask bit and
+// landmark role carry over unchanged, and E_rel on the coarse mesh is exact.
+#pragma once
+#include "facetransfer/mesh.h"
+
+#include <vector>
+
+namespace ft::bench {
+
+struct Coarse {
+  Mesh mesh;
+  std::vector<int> original;  ///< original index of each kept vertex
+  std::vector<int> newIndex;  ///< new index of each original vertex, -1 if removed
+};
+
+// Down to about `vertices` vertices; the vertices in `keep` (landmarks,
+// scale points) are never removed. By default the quadric error picks the
+// collapses, which keeps vertices where the surface bends (eyes, lips), as a
+// decimated game head does; `uniform` collapses the shortest edges first,
+// which gives about even edges everywhere, as a coarse isotropic remesh does.
+Coarse decimate(const Mesh& m, size_t vertices, const std::vector<int>& keep, bool uniform = false);
+
+}  // namespace ft::bench
