@@ -5,7 +5,7 @@ include(GoogleTest)
 file(GLOB FT_LIB_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*_test.cpp)
 # The app's project parser is plain C++ (no Qt), so core-only builds test it too.
 add_executable(ft_tests ${FT_LIB_TESTS} lib/test_support.cpp ${CMAKE_SOURCE_DIR}/app/gui/project_file.cpp)
-target_link_libraries(ft_tests PRIVATE facetransfer_core GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(ft_tests PRIVATE facetransfer_core ft_coarsen GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(ft_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/lib ${CMAKE_SOURCE_DIR}/lib/src
   ${CMAKE_SOURCE_DIR}/app/gui)
 target_compile_options(ft_tests PRIVATE -Wall -Wextra)

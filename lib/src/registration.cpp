@@ -134,12 +134,8 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   const std::vector<signed char>& bSide = baseIndex.sides();
   const std::vector<signed char>& tSide = targetIndex.sides();
 
-  // Target boundary vertices, for pulling the base's openings onto the target's.
-  Points tbPts;
-  std::vector<int> tbIds;
-  for (size_t v = 0; v < m; ++v)
-    if (targetIndex.boundary()[v]) tbPts.push_back(T[v]), tbIds.push_back(static_cast<int>(v));
-  const PointTree targetBoundary(tbPts, tbIds);
+  // The target's boundary, for pulling the base's openings onto the target's.
+  const BoundaryCurve targetBoundary(ttris, tSide);
 
   Registration out;
   Points X = B;  // the fitted base
@@ -363,10 +359,8 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
       if (useBoundary)
         for (size_t i = 0; i < n; ++i) {
           if (!pullsBoundary(i)) continue;
-          int id;
-          double d2;
-          const bool hit = targetBoundary.nearest(X[i], 1, &id, &d2) == 1 && d2 <= reject * reject;
-          const Vec3 goal = hit ? T[static_cast<size_t>(id)] : X[i];
+          const SurfaceHit h = targetBoundary.closest(T, X[i], bSide[i]);
+          const Vec3 goal = h.tri >= 0 && h.dist2 <= reject * reject ? h.point : X[i];
           rhs.row(static_cast<Eigen::Index>(i)) += prm.boundaryWeight * (goal - B0[i]).transpose();
         }
       const Eigen::MatrixXd U = solver.solve(rhs);
@@ -374,8 +368,12 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     }
   }
 
-  // Each target vertex takes the base point the fit puts closest to it.
+  // Each target vertex takes the base point the fit puts closest to it; one
+  // on an opening's rim, the closest point of the base's rim: the rims
+  // correspond, and on a coarse target the surface between a rim's few
+  // vertices cuts across the base's fold there.
   baseIndex.build(X);
+  const BoundaryCurve baseBoundary(btris, bSide);
   out.targetToBase.vertex.resize(m);
   out.targetToBase.weight.resize(m);
   parallelFor(m, [&](size_t k) {
@@ -383,6 +381,10 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     const auto r = static_cast<size_t>(rep[j]);
     SurfaceHit h = baseIndex.closest(T[j], tSide[j], &targetNormals[r], 0.0);
     if (h.tri < 0) h = baseIndex.closest(T[j], tSide[j]);
+    if (tSide[j] != NoSide && targetIndex.boundary()[j]) {
+      const SurfaceHit rim = baseBoundary.closest(X, T[j], tSide[j]);
+      if (rim.tri >= 0 && rim.dist2 <= reject * reject) h = rim;
+    }
     out.targetToBase.vertex[j] = btris[static_cast<size_t>(h.tri)];
     out.targetToBase.weight[j] = h.bary;
   }, 512);

@@ -44,19 +44,49 @@ std::vector<EdgeRef> groupedEdges(const std::vector<std::array<int, 3>>& tris, s
 
 }  // namespace
 
-std::vector<char> boundaryVertices(size_t vertexCount, const std::vector<std::array<int, 3>>& tris) {
+std::vector<BoundaryEdge> boundaryEdges(const std::vector<std::array<int, 3>>& tris) {
   // An edge used by exactly one triangle is a boundary edge.
   std::vector<int> start;
   const std::vector<EdgeRef> edges = groupedEdges(tris, start);
-  std::vector<char> out(vertexCount, 0);
+  std::vector<BoundaryEdge> out;
   for (size_t a = 0; a + 1 < start.size(); ++a)
     for (int i = start[a]; i < start[a + 1];) {
       int j = i + 1;
-      while (j < start[a + 1] && edges[static_cast<size_t>(j)].high == edges[static_cast<size_t>(i)].high) ++j;
-      if (j - i == 1) out[a] = out[static_cast<size_t>(edges[static_cast<size_t>(i)].high)] = 1;
+      const EdgeRef& e = edges[static_cast<size_t>(i)];
+      while (j < start[a + 1] && edges[static_cast<size_t>(j)].high == e.high) ++j;
+      if (j - i == 1) out.push_back({e.tri, static_cast<int>(a), e.high});
       i = j;
     }
   return out;
+}
+
+std::vector<char> boundaryVertices(size_t vertexCount, const std::vector<std::array<int, 3>>& tris) {
+  std::vector<char> out(vertexCount, 0);
+  for (const BoundaryEdge& e : boundaryEdges(tris)) out[static_cast<size_t>(e.a)] = out[static_cast<size_t>(e.b)] = 1;
+  return out;
+}
+
+SurfaceHit BoundaryCurve::closest(const Points& positions, const Vec3& p, int side) const {
+  SurfaceHit best;
+  best.dist2 = std::numeric_limits<double>::infinity();
+  const int opposite = oppositeSide(side);
+  for (const BoundaryEdge& e : edges_) {
+    const auto a = static_cast<size_t>(e.a), b = static_cast<size_t>(e.b);
+    if (side != NoSide && !sides_.empty() && (sides_[a] == opposite || sides_[b] == opposite)) continue;
+    const Vec3 d = positions[b] - positions[a];
+    const double len2 = d.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - positions[a]).dot(d) / len2, 0.0, 1.0) : 0.0;
+    const Vec3 q = positions[a] + t * d;
+    const double d2 = (p - q).squaredNorm();
+    if (d2 >= best.dist2) continue;
+    best.dist2 = d2;
+    best.point = q;
+    best.tri = e.tri;
+    const auto& tri = (*tris_)[static_cast<size_t>(e.tri)];
+    for (int k = 0; k < 3; ++k) best.bary[k] = tri[k] == e.a ? 1.0 - t : tri[k] == e.b ? t : 0.0;
+  }
+  if (best.tri < 0) best.dist2 = 0;
+  return best;
 }
 
 std::vector<int> coincidentRepresentatives(const Points& positions) {

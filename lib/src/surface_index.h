@@ -18,6 +18,12 @@ inline int oppositeSide(int side) {
   return side % 2 == 1 ? side + 1 : side - 1;
 }
 
+/// An edge that only one triangle uses: that triangle and the two vertices.
+struct BoundaryEdge {
+  int tri, a, b;
+};
+std::vector<BoundaryEdge> boundaryEdges(const std::vector<std::array<int, 3>>& tris);
+
 /// 1 for vertices on an edge that only one triangle uses.
 std::vector<char> boundaryVertices(size_t vertexCount, const std::vector<std::array<int, 3>>& tris);
 
@@ -51,6 +57,26 @@ struct SurfaceHit {
   std::array<double, 3> bary{1, 0, 0};
   Vec3 point = Vec3::Zero();
   double dist2 = 0;
+};
+
+/// The boundary edges of a surface as one curve to project onto. A coarse
+/// mesh has few vertices around an opening, so the nearest boundary vertex
+/// can be a centimetre from the nearest boundary point. Brute force: the
+/// openings and the neck cut have a few hundred edges.
+class BoundaryCurve {
+public:
+  BoundaryCurve(const std::vector<std::array<int, 3>>& tris, std::vector<signed char> sides)
+      : tris_(&tris), edges_(boundaryEdges(tris)), sides_(std::move(sides)) {}
+  bool empty() const { return edges_.empty(); }
+  /// The closest boundary point to p at these vertex positions (as a point
+  /// of the edge's triangle), skipping edges that touch the side opposite
+  /// to `side`; tri < 0 when there is none.
+  SurfaceHit closest(const Points& positions, const Vec3& p, int side) const;
+
+private:
+  const std::vector<std::array<int, 3>>* tris_;
+  std::vector<BoundaryEdge> edges_;
+  std::vector<signed char> sides_;
 };
 
 class SurfaceIndex {

@@ -4,6 +4,7 @@
 #include "facetransfer/eval.h"
 #include "facetransfer/io.h"
 #include "facetransfer/transfer.h"
+#include "coarsen.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -135,6 +136,55 @@ TEST_P(IctCases, RegistrationBarelyMovesWhenEveryLandmarkIsOff3mm) {
                 clean, seed, noisy);
     EXPECT_LT(std::abs(noisy - clean), 0.01) << "draw " << seed;
   }
+}
+
+// A coarse target: each case decimated to 3000 vertices with about even
+// edges (bench/coarsen.h), so an eye opening keeps ~10 vertices and its
+// lid ~3 rows. Kept vertices are original ones, so their truth is exact.
+// Before the rims were matched as rims (target rim -> closest point of the
+// base's rim, and the base's rim pulled onto the target's rim edges rather
+// than its few vertices) the blinks here were 0.12 to 0.25.
+TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTarget) {
+  const std::string dir = test::ictDir() + "/targets/" + GetParam().name;
+  const Mesh full = readMesh(dir + "/neutral.obj");
+  const Landmarks fl = readLandmarks(dir + "/landmarks.json", full);
+  std::vector<int> keep(fl.vertex.begin(), fl.vertex.end());
+  keep.push_back(fl.forehead);
+  keep.push_back(fl.chin);
+  const bench::Coarse k = bench::decimate(full, 3000, keep, true);
+  ASSERT_LE(k.mesh.vertexCount(), 3010u);
+  Landmarks tl = fl;
+  for (int& v : tl.vertex) v = k.newIndex[static_cast<size_t>(v)];
+  tl.forehead = k.newIndex[static_cast<size_t>(fl.forehead)];
+  tl.chin = k.newIndex[static_cast<size_t>(fl.chin)];
+  const EvalCase fullCase = loadEvalCase(dir);
+  EvalCase c = fullCase;
+  c.neutral = k.mesh.positions;
+  c.mask.clear();
+  for (int v : k.original) c.mask.push_back(fullCase.mask[static_cast<size_t>(v)]);
+
+  const IctBase& b = ictBase();
+  const TransferSetup setup(b.base.neutral, b.lms, k.mesh, tl, registrationSettings());
+  double err = 0, motion = 0;
+  for (const std::string e : {"eyeBlink_L", "eyeBlink_R", "jawOpen", "mouthSmile_L"}) {
+    const Points truthFull = fullCase.truth(e);
+    Points truth, pred = setup.transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
+    for (size_t v = 0; v < pred.size(); ++v) {
+      truth.push_back(truthFull[static_cast<size_t>(k.original[v])]);
+      pred[v] += k.mesh.positions[v];
+    }
+    const EvalRow r = scoreExpression(c, e, truth, pred);
+    std::printf("%s coarse (%zu vertices): %s E_rel %.3f\n", GetParam().name, k.mesh.vertexCount(), e.c_str(), r.eRel);
+    err += r.sumErr;
+    motion += r.sumMotion;
+    if (e.rfind("eyeBlink", 0) == 0) {
+      EXPECT_LE(r.eRel, 0.15) << e;
+    }
+    if (e == "jawOpen") {
+      EXPECT_LE(r.eRel, 0.08);
+    }
+  }
+  EXPECT_LE(err / motion, 0.06);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, IctCases,

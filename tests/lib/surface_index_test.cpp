@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -120,4 +121,63 @@ TEST(SurfaceIndex, TrianglesFacingAwayAreNotMatched) {
   EXPECT_EQ(after.tri, before.tri);
   EXPECT_NEAR(after.dist2, before.dist2, 1e-15);
   EXPECT_GT(index.closest(p, NoSide).dist2, 0.5);  // the old place is now 1 away
+}
+
+TEST(BoundaryCurve, FindsTheClosestPointOnTheBoundaryEdgesNotJustAVertex) {
+  const Sheet s;
+  const BoundaryCurve curve(s.tris, s.sides);
+  const std::vector<char> boundary = boundaryVertices(s.mesh.vertexCount(), s.tris);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.05, 0.95), off(-0.03, 0.03);
+  int betweenVertices = 0;
+  for (int q = 0; q < 200; ++q) {
+    const Vec3 p(u(rng), 1.2 * u(rng), off(rng));
+    const SurfaceHit h = curve.closest(s.mesh.positions, p, NoSide);
+    ASSERT_GE(h.tri, 0);
+    // Brute force over the boundary edges: the ones with both ends on the boundary in one triangle.
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& t : s.tris)
+      for (int k = 0; k < 3; ++k) {
+        const auto a = static_cast<size_t>(t[k]), b = static_cast<size_t>(t[(k + 1) % 3]);
+        if (!boundary[a] || !boundary[b]) continue;
+        const Vec3 d = s.mesh.positions[b] - s.mesh.positions[a];
+        const double tt = std::clamp((p - s.mesh.positions[a]).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        best = std::min(best, (s.mesh.positions[a] + tt * d - p).squaredNorm());
+      }
+    EXPECT_NEAR(h.dist2, best, 1e-12) << q;
+    const auto& t = s.tris[static_cast<size_t>(h.tri)];
+    Vec3 fromBary = Vec3::Zero();
+    int corners = 0;
+    for (int k = 0; k < 3; ++k) {
+      fromBary += h.bary[k] * s.mesh.positions[t[k]];
+      if (h.bary[k] > 0) {
+        ++corners;
+        EXPECT_TRUE(boundary[static_cast<size_t>(t[k])]) << q;
+      }
+    }
+    EXPECT_LT((fromBary - h.point).norm(), 1e-12);
+    betweenVertices += corners == 2;
+  }
+  // Most closest boundary points lie inside an edge, where the nearest
+  // boundary vertex would be off by up to half an edge.
+  EXPECT_GT(betweenVertices, 150);
+}
+
+TEST(BoundaryCurve, AQueryFromOneLipSkipsTheOtherLipsRim) {
+  const Sheet s;
+  const BoundaryCurve curve(s.tris, s.sides);
+  for (size_t v = 41 * 49; v < s.mesh.vertexCount(); ++v) {
+    const Vec3 p = s.mesh.positions[v] - Vec3(0, 0.0005, 0);
+    const SurfaceHit free = curve.closest(s.mesh.positions, p, NoSide);
+    const SurfaceHit upper = curve.closest(s.mesh.positions, p, UpperLipSide);
+    EXPECT_LT(free.dist2, 1e-6);
+    ASSERT_GE(upper.tri, 0);
+    const auto& t = s.tris[static_cast<size_t>(upper.tri)];
+    for (int k = 0; k < 3; ++k) {
+      if (upper.bary[k] > 0) {
+        EXPECT_NE(s.sides[static_cast<size_t>(t[k])], LowerLipSide) << v;
+      }
+    }
+    EXPECT_GT(upper.dist2, free.dist2);
+  }
 }
