@@ -143,7 +143,7 @@ TEST_P(IctCases, RegistrationBarelyMovesWhenEveryLandmarkIsOff3mm) {
 // lid ~3 rows. Kept vertices are original ones, so their truth is exact.
 // Before the rims were matched as rims (target rim -> closest point of the
 // base's rim, and the base's rim pulled onto the target's rim edges rather
-// than its few vertices) the blinks here were 0.12 to 0.25.
+// than its few vertices) the blinks here were 0.14 to 0.26.
 TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTarget) {
   const std::string dir = test::ictDir() + "/targets/" + GetParam().name;
   const Mesh full = readMesh(dir + "/neutral.obj");
