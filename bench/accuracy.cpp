@@ -263,6 +263,7 @@ int main(int argc, char** argv) {
     else if (a == "--stiffness-end") gTuning.registration.stiffnessEnd = std::stod(v);
     else if (a == "--steps") gTuning.registration.stiffnessSteps = std::stoi(v);
     else if (a == "--iterations") gTuning.registration.iterationsPerStep = std::stoi(v);
+    else if (a == "--affine-iterations") gTuning.registration.affineIterations = std::stoi(v);
     else if (a == "--landmark-weight") gTuning.registration.landmarkWeight = std::stod(v);
     else if (a == "--boundary-weight") gTuning.registration.boundaryWeight = std::stod(v);
     else if (a == "--target-term") gTuning.registration.targetTermWeight = std::stod(v);

@@ -94,7 +94,12 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   // identities differ (shear read as rotation), which costs more than it gains.
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(r.linear, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::Matrix3d stretch = svd.matrixV() * svd.singularValues().asDiagonal() * svd.matrixV().transpose();
-  const Eigen::Matrix3d turn = keyPointTurn(settings_.registration.fitRotationShare);
+  // The landmarks' rotation was taken before any stretch was known; under
+  // a real stretch (beyond the identities' spread, so the dead zone's) it
+  // reads as a tilt, so the turn measures from the stretched base.
+  const Eigen::Matrix3d realStretch =
+      shapeAwareMotion(stretch, settings_.registration.motionDeadZone, settings_.registration.motionFullAt);
+  const Eigen::Matrix3d turn = keyPointTurn(realStretch, settings_.registration.fitRotationShare);
   switch (settings_.motionScale) {
     case MotionScale::Similarity: break;
     case MotionScale::Affine: baseToTarget_ = baseToTarget_ * turn * stretch; break;
@@ -109,14 +114,16 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   mapFromCorrespondence();
 }
 
-Eigen::Matrix3d TransferSetup::keyPointTurn(double share) const {
-  std::vector<Vec3> base, fitted;
-  for (int k : baseKeyPoints_) {
-    base.push_back(baseCommon_[static_cast<size_t>(k)]);
-    fitted.push_back(fittedBase_[static_cast<size_t>(k)]);
+Eigen::Matrix3d TransferSetup::keyPointTurn(const Eigen::Matrix3d& stretch, double share) const {
+  std::vector<Vec3> base, target, fitted;
+  for (size_t k = 0; k < baseKeyPoints_.size(); ++k) {
+    base.push_back(stretch * baseCommon_[static_cast<size_t>(baseKeyPoints_[k])]);
+    target.push_back(targetCommon_[static_cast<size_t>(targetKeyPoints_[k])]);
+    fitted.push_back(fittedBase_[static_cast<size_t>(baseKeyPoints_[k])]);
   }
-  const Eigen::AngleAxisd whole(kabschRotation(base, fitted));
-  return Eigen::AngleAxisd(share * whole.angle(), whole.axis()).toRotationMatrix();
+  const Eigen::Matrix3d landmarks = kabschRotation(base, target);
+  const Eigen::AngleAxisd rest(landmarks.transpose() * kabschRotation(base, fitted));
+  return landmarks * Eigen::AngleAxisd(share * rest.angle(), rest.axis()).toRotationMatrix();
 }
 
 void TransferSetup::carryPieces(const PieceSplit& basePieces, const PieceSplit& targetPieces, const Triangulation& bt,

@@ -377,3 +377,25 @@ TEST(Registration, ANeckOutsideTheFitAreaFollowsTheFace) {
   EXPECT_LT(stretch, 1.5);
   }
 }
+
+// A target that is the base 1.3x deeper: the motion must be the stretch
+// alone. The landmarks' rotation (Kabsch) reads a stretch of a landmark set
+// whose depth varies with its height as a tilt, which the turn now measures
+// from the stretched base instead.
+TEST(Registration, AFaceStretchedInDepthGetsTheStretchWithoutATilt) {
+  Landmarks bl;
+  const Mesh base = test::slitFace(30, 36, &bl);
+  Mesh target = base;
+  for (Vec3& p : target.positions) p.z() *= 1.3;
+  const TransferSetup setup(base, bl, target, bl, registration());
+  Points up(base.vertexCount(), Vec3(0, 0.01, 0)), out(base.vertexCount(), Vec3(0, 0, 0.01));
+  const Points a = setup.transferDisplacement(up), b = setup.transferDisplacement(out);
+  double tilt = 0, depth = 0;
+  for (size_t v = 0; v < a.size(); ++v) {
+    tilt = std::max(tilt, std::abs(a[v].z()) / 0.01);
+    depth += b[v].z() / 0.01 / static_cast<double>(b.size());
+  }
+  std::printf("tilt of an upward motion %.4f, depth motion x%.3f\n", tilt, depth);
+  EXPECT_LT(tilt, 0.01);  // under 0.6 degrees
+  EXPECT_NEAR(depth, 1.3, 0.03);
+}

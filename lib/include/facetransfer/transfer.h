@@ -103,9 +103,10 @@ private:
   void carryPieces(const PieceSplit& basePieces, const PieceSplit& targetPieces, const Triangulation& bt,
                    const Triangulation& tt, const std::vector<std::array<int, 3>>& targetFace,
                    const Points& targetPositions);
-  /// `share` of the rotation taking the base's key points onto the fitted
+  /// The rotation taking the base's key points, stretched, onto the
+  /// target's, turned by `share` of the rest of the way onto the fitted
   /// base's (common frame).
-  Eigen::Matrix3d keyPointTurn(double share) const;
+  Eigen::Matrix3d keyPointTurn(const Eigen::Matrix3d& stretch, double share) const;
   void applySmoothing(const Triangulation& tt);
   /// map_ from correspondence_, each row scaled by eyelidFactor_.
   void mapFromCorrespondence();
