@@ -160,21 +160,11 @@ size_t gCoarseVertices = 2500;
 Case coarse(const Case& in, bool uniform) {
   Case c = in;
   c.name += uniform ? "+coarse-even" : "+coarse";
-  std::vector<int> keep(in.lms.vertex.begin(), in.lms.vertex.end());
-  keep.push_back(in.lms.forehead);
-  keep.push_back(in.lms.chin);
-  const bench::Coarse k = bench::decimate(in.target, gCoarseVertices, keep, uniform);
+  const bench::Coarse k = bench::decimate(in.target, gCoarseVertices, in.lms, uniform);
   c.target = k.mesh;
-  for (int& v : c.lms.vertex) v = k.newIndex[static_cast<size_t>(v)];
-  c.lms.forehead = k.newIndex[static_cast<size_t>(in.lms.forehead)];
-  c.lms.chin = k.newIndex[static_cast<size_t>(in.lms.chin)];
-  c.mask.clear();
-  for (int v : k.original) c.mask.push_back(in.mask[static_cast<size_t>(v)]);
-  for (auto& [name, t] : c.truth) {
-    Points kept;
-    for (int v : k.original) kept.push_back(t[static_cast<size_t>(v)]);
-    t = kept;
-  }
+  c.lms = k.landmarks;
+  c.mask = k.kept(in.mask);
+  for (auto& [name, t] : c.truth) t = k.kept(t);
   return c;
 }
 
@@ -271,7 +261,6 @@ int main(int argc, char** argv) {
     else if (a == "--landmark-decay") gTuning.registration.landmarkDecay = std::stod(v);
     else if (a == "--lid-share") gTuning.registration.lidLandmarkShare = std::stod(v);
     else if (a == "--fit-reach") gTuning.registration.fitReach = std::stod(v);
-    else if (a == "--boundary-weight") gTuning.registration.boundaryWeight = std::stod(v);
     else if (a == "--goal-normal-weight") gTuning.registration.goalNormalWeight = std::stod(v);
     else if (a == "--fit-rotation-share") gTuning.registration.fitRotationShare = std::stod(v);
     else if (a == "--dead-zone") gTuning.registration.motionDeadZone = std::stod(v);

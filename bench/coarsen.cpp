@@ -1,12 +1,13 @@
 #include "coarsen.h"
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
-#include <algorithm>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModAspectRatioT.hh>
 #include <OpenMesh/Tools/Decimater/ModEdgeLengthT.hh>
 #include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
+
+#include <algorithm>
 
 namespace ft::bench {
 namespace {
@@ -53,14 +54,16 @@ class ModKeepBoundaryT : public OpenMesh::Decimater::ModBaseT<M> {
 
 }  // namespace
 
-Coarse decimate(const Mesh& m, size_t vertices, const std::vector<int>& keep, bool uniform) {
+Coarse decimate(const Mesh& m, size_t vertices, const Landmarks& lms, bool uniform) {
   const Triangulation t = triangulate(m);
   CoarseMesh om;
   std::vector<CoarseMesh::VertexHandle> vh;
   vh.reserve(m.vertexCount());
   for (const Vec3& p : m.positions) vh.push_back(om.add_vertex(CoarseMesh::Point(p.x(), p.y(), p.z())));
   for (const auto& tri : t.tris) om.add_face(vh[tri[0]], vh[tri[1]], vh[tri[2]]);
-  for (int v : keep) om.status(vh[v]).set_locked(true);
+  for (int v : lms.vertex) om.status(vh[static_cast<size_t>(v)]).set_locked(true);
+  om.status(vh[static_cast<size_t>(lms.forehead)]).set_locked(true);
+  om.status(vh[static_cast<size_t>(lms.chin)]).set_locked(true);
   om.update_normals();
 
   OpenMesh::Decimater::DecimaterT<CoarseMesh> dec(om);
@@ -98,6 +101,10 @@ Coarse decimate(const Mesh& m, size_t vertices, const std::vector<int>& keep, bo
     for (auto v : om.fv_range(f)) poly.push_back(c.newIndex[static_cast<size_t>(v.idx())]);
     c.mesh.addPolygon(poly);
   }
+  c.landmarks = lms;
+  for (int& v : c.landmarks.vertex) v = c.newIndex[static_cast<size_t>(v)];
+  c.landmarks.forehead = c.newIndex[static_cast<size_t>(lms.forehead)];
+  c.landmarks.chin = c.newIndex[static_cast<size_t>(lms.chin)];
   return c;
 }
 

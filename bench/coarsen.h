@@ -4,6 +4,7 @@
 // original vertex at its original position: its truth, mask bit and
 // landmark role carry over unchanged, and E_rel on the coarse mesh is exact.
 #pragma once
+#include "facetransfer/landmarks.h"
 #include "facetransfer/mesh.h"
 
 #include <vector>
@@ -12,15 +13,25 @@ namespace ft::bench {
 
 struct Coarse {
   Mesh mesh;
+  Landmarks landmarks;        ///< the given ones, as indices into `mesh`
   std::vector<int> original;  ///< original index of each kept vertex
   std::vector<int> newIndex;  ///< new index of each original vertex, -1 if removed
+
+  /// A per-vertex field of the original mesh (truth, mask) on the kept vertices.
+  template <class T>
+  std::vector<T> kept(const std::vector<T>& field) const {
+    std::vector<T> out;
+    out.reserve(original.size());
+    for (int v : original) out.push_back(field[static_cast<size_t>(v)]);
+    return out;
+  }
 };
 
-// Down to about `vertices` vertices; the vertices in `keep` (landmarks,
-// scale points) are never removed. By default the quadric error picks the
+// Down to about `vertices` vertices; the landmarks' and scale points'
+// vertices are never removed. By default the quadric error picks the
 // collapses, which keeps vertices where the surface bends (eyes, lips), as a
 // decimated game head does; `uniform` collapses the shortest edges first,
 // which gives about even edges everywhere, as a coarse isotropic remesh does.
-Coarse decimate(const Mesh& m, size_t vertices, const std::vector<int>& keep, bool uniform = false);
+Coarse decimate(const Mesh& m, size_t vertices, const Landmarks& lms, bool uniform = false);
 
 }  // namespace ft::bench

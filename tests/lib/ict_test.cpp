@@ -148,31 +148,20 @@ TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTarget) {
   const std::string dir = test::ictDir() + "/targets/" + GetParam().name;
   const Mesh full = readMesh(dir + "/neutral.obj");
   const Landmarks fl = readLandmarks(dir + "/landmarks.json", full);
-  std::vector<int> keep(fl.vertex.begin(), fl.vertex.end());
-  keep.push_back(fl.forehead);
-  keep.push_back(fl.chin);
-  const bench::Coarse k = bench::decimate(full, 3000, keep, true);
+  const bench::Coarse k = bench::decimate(full, 3000, fl, true);
   ASSERT_LE(k.mesh.vertexCount(), 3010u);
-  Landmarks tl = fl;
-  for (int& v : tl.vertex) v = k.newIndex[static_cast<size_t>(v)];
-  tl.forehead = k.newIndex[static_cast<size_t>(fl.forehead)];
-  tl.chin = k.newIndex[static_cast<size_t>(fl.chin)];
   const EvalCase fullCase = loadEvalCase(dir);
   EvalCase c = fullCase;
   c.neutral = k.mesh.positions;
-  c.mask.clear();
-  for (int v : k.original) c.mask.push_back(fullCase.mask[static_cast<size_t>(v)]);
+  c.mask = k.kept(fullCase.mask);
 
   const IctBase& b = ictBase();
-  const TransferSetup setup(b.base.neutral, b.lms, k.mesh, tl, registrationSettings());
+  const TransferSetup setup(b.base.neutral, b.lms, k.mesh, k.landmarks, registrationSettings());
   double err = 0, motion = 0;
   for (const std::string e : {"eyeBlink_L", "eyeBlink_R", "jawOpen", "mouthSmile_L"}) {
-    const Points truthFull = fullCase.truth(e);
-    Points truth, pred = setup.transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
-    for (size_t v = 0; v < pred.size(); ++v) {
-      truth.push_back(truthFull[static_cast<size_t>(k.original[v])]);
-      pred[v] += k.mesh.positions[v];
-    }
+    const Points truth = k.kept(fullCase.truth(e));
+    Points pred = setup.transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
+    for (size_t v = 0; v < pred.size(); ++v) pred[v] += k.mesh.positions[v];
     const EvalRow r = scoreExpression(c, e, truth, pred);
     std::printf("%s coarse (%zu vertices): %s E_rel %.3f\n", GetParam().name, k.mesh.vertexCount(), e.c_str(), r.eRel);
     err += r.sumErr;
