@@ -257,8 +257,8 @@ int main(int argc, char** argv) {
     else if (a == "--landmark-weight") gTuning.registration.landmarkWeight = std::stod(v);
     else if (a == "--boundary-weight") gTuning.registration.boundaryWeight = std::stod(v);
     else if (a == "--target-term") gTuning.registration.targetTermWeight = std::stod(v);
-    else if (a == "--affine-iterations") gTuning.registration.affineIterations = std::stoi(v);
     else if (a == "--landmark-decay") gTuning.registration.landmarkDecay = std::stod(v);
+    else if (a == "--landmark-in-plane") gTuning.registration.landmarkInPlaneWeight = std::stod(v);
     else if (a == "--lid-share") gTuning.registration.lidLandmarkShare = std::stod(v);
     else if (a == "--fit-reach") gTuning.registration.fitReach = std::stod(v);
     else if (a == "--goal-normal-weight") gTuning.registration.goalNormalWeight = std::stod(v);

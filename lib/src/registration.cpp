@@ -1,10 +1,13 @@
 // Non-rigid registration of the base onto the target (issue 7, step 1).
 //
-// Unknowns: a displacement U_i per base vertex. Each iteration minimises
+// Stage 1 fits one affine map A (12 unknowns) minimising
+//   sum_base   |n_c . (A B_i - c_i)|^2                  (base -> closest target point, point to plane)
+// + sum_target |n_j . (A b_j - T_j)|^2                  (target -> closest base point, point to plane)
+// + sum_landmarks (A B_l - T_l)^T W (A B_l - T_l)       (W: strong across the face, decaying in depth)
+// Stage 2 then solves for a displacement U_i per base vertex, minimising
 //   alpha * sum_i |U_i - mean of its neighbours' U|^2   (bending stiffness)
 // + sum_base   w_i |B_i + U_i - c_i|^2                  (base -> target: closest point,
 //                                                         then nearest vertex by position and normal)
-// + sum_target w_j |sum_k l_k (B_k + U_k) - T_j|^2      (target -> closest fitted-base point)
 // + beta  * sum_landmarks |B_l + U_l - T_l|^2
 // + gamma * sum_base boundary |B_i + U_i - b_i|^2       (openings onto openings)
 // with closest points from the previous iteration, as in Amberg et al.'s
@@ -88,6 +91,53 @@ std::vector<size_t> spreadSample(const std::vector<size_t>& order, const std::ve
   }
   std::sort(out.begin(), out.end());
   return out;
+}
+
+// The least-squares system of the affine stage, x' = A^T [x; 1] with A's
+// columns (one per output axis) stacked into 12 unknowns. A point-to-plane
+// term couples the columns, so the system is the full 12 x 12.
+class AffineSystem {
+public:
+  /// w |n . (A^T h - goal)|^2
+  void addPlane(const Eigen::Vector4d& h, const Vec3& goal, const Vec3& n, double w) {
+    Eigen::Matrix<double, 12, 1> J;
+    J << n.x() * h, n.y() * h, n.z() * h;
+    N_ += w * J * J.transpose();
+    r_ += w * n.dot(goal) * J;
+  }
+  /// (A^T h - goal)^T W (A^T h - goal)
+  void addPoint(const Eigen::Vector4d& h, const Vec3& goal, const Eigen::Matrix3d& W) {
+    const Eigen::Matrix4d hh = h * h.transpose();
+    const Vec3 Wg = W * goal;
+    for (int k = 0; k < 3; ++k) {
+      for (int l = 0; l < 3; ++l) N_.block<4, 4>(4 * k, 4 * l) += W(k, l) * hh;
+      r_.segment<4>(4 * k) += Wg[k] * h;
+    }
+  }
+  Eigen::Matrix<double, 4, 3> solve() const {
+    const Eigen::Matrix<double, 12, 1> a = N_.ldlt().solve(r_);
+    Eigen::Matrix<double, 4, 3> A;
+    for (int k = 0; k < 3; ++k) A.col(k) = a.segment<4>(4 * k);
+    return A;
+  }
+
+private:
+  Eigen::Matrix<double, 12, 12> N_ = Eigen::Matrix<double, 12, 12>::Zero();
+  Eigen::Matrix<double, 12, 1> r_ = Eigen::Matrix<double, 12, 1>::Zero();
+};
+
+// The direction the key points span least (a face's depth: its landmarks lie
+// near one plane). Found from the points, so the base may face any way.
+Vec3 leastSpreadAxis(const Points& x, const std::vector<int>& keys) {
+  Vec3 mean = Vec3::Zero();
+  for (int k : keys) mean += x[static_cast<size_t>(k)];
+  mean /= static_cast<double>(std::max<size_t>(keys.size(), 1));
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (int k : keys) {
+    const Vec3 d = x[static_cast<size_t>(k)] - mean;
+    C += d * d.transpose();
+  }
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors().col(0);  // eigenvalues ascending
 }
 
 }  // namespace
@@ -284,6 +334,15 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
 
   // Stage 1: one affine map for the whole base (12 unknowns), so that a face
   // stretched along one axis is met before any local bending is asked for.
+  // The surfaces pull point to plane: a closest point says how far off the
+  // surface a vertex is, not where along it it belongs, and as a point goal
+  // it held the fit where it was, so a face 1.2x deeper crept towards its
+  // depth by ~0.5% an iteration (1.11x after the 8). Along the surface the
+  // landmarks decide: they span the face's height and width well and its
+  // depth poorly (~3 cm), so across the face their weight stays at
+  // landmarkInPlaneWeight while in depth it hands over to the surfaces.
+  const Vec3 depth = leastSpreadAxis(B, bIn.keyPoints);
+  const Eigen::Matrix3d depthPart = depth * depth.transpose();
   Eigen::Matrix3d affineLinear = Eigen::Matrix3d::Identity();
   for (int it = 0; it < prm.affineIterations; ++it) {
     // The landmarks lead at first (their affine fit meets a stretched face
@@ -291,24 +350,24 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     const double lead = prm.affineIterations > 1 ? 1.0 - double(it) / (prm.affineIterations - 1) : 0.0;
     const double landmarkWeight = prm.landmarkWeight * std::pow(100.0, lead);
     findMatches(true);
-    Eigen::Matrix4d N = Eigen::Matrix4d::Zero();
-    Eigen::Matrix<double, 4, 3> r = Eigen::Matrix<double, 4, 3>::Zero();
-    auto add = [&](const Eigen::Vector4d& h, const Vec3& goal, double w) {
-      N += w * h * h.transpose();
-      r += w * h * goal.transpose();
-    };
+    AffineSystem sys;
     auto hom = [](const Vec3& p) { return Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0); };
     for (size_t i = 0; i < n; ++i)
-      if (bOk[i]) add(hom(B[i]), bh[i].point, 1.0);
+      if (bOk[i])
+        sys.addPlane(hom(B[i]), bh[i].point, hitNormal(targetNormals, ttris[static_cast<size_t>(bh[i].tri)], bh[i].bary), 1.0);
     for (size_t j : targetSample)
       if (tOk[j]) {
         const auto& t = btris[static_cast<size_t>(th[j].tri)];
         const auto& l = th[j].bary;
-        add(hom(l[0] * B[t[0]] + l[1] * B[t[1]] + l[2] * B[t[2]]), T[j], targetWeight);
+        sys.addPlane(hom(l[0] * B[t[0]] + l[1] * B[t[1]] + l[2] * B[t[2]]), T[j], targetNormals[j], targetWeight);
       }
-    for (size_t k = 0; k < bIn.keyPoints.size(); ++k)
-      add(hom(B[static_cast<size_t>(bIn.keyPoints[k])]), T[static_cast<size_t>(tIn.keyPoints[k])], landmarkWeight * share[k]);
-    const Eigen::Matrix<double, 4, 3> A = N.ldlt().solve(r);  // x' = A^T [x; 1]
+    const Eigen::Matrix3d acrossPart = Eigen::Matrix3d::Identity() - depthPart;
+    for (size_t k = 0; k < bIn.keyPoints.size(); ++k) {
+      const Eigen::Matrix3d W =
+          share[k] * (std::max(landmarkWeight, prm.landmarkInPlaneWeight) * acrossPart + landmarkWeight * depthPart);
+      sys.addPoint(hom(B[static_cast<size_t>(bIn.keyPoints[k])]), T[static_cast<size_t>(tIn.keyPoints[k])], W);
+    }
+    const Eigen::Matrix<double, 4, 3> A = sys.solve();  // x' = A^T [x; 1]
     affineLinear = A.topRows<3>().transpose();
     const Vec3 shift = A.row(3).transpose();
     for (size_t i = 0; i < n; ++i) X[i] = affineLinear * B[i] + shift;

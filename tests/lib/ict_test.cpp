@@ -176,6 +176,41 @@ TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTarget) {
   EXPECT_LE(err / motion, 0.06);
 }
 
+// A face 1.2x deeper than the case (about its centroid, along its own z:
+// for dev_moved an axis oblique to the face), its truth stretched alike. The
+// landmarks span only ~3 cm in depth, so the surfaces must find the stretch;
+// with closest points as point goals the affine stage crept towards it and
+// read 1.09x on dev_dense_id (pooled E_rel 0.093, jawOpen 0.098).
+TEST_P(IctCases, RegistrationCarriesAFaceStretchedInDepth) {
+  const std::string dir = test::ictDir() + "/targets/" + GetParam().name;
+  EvalCase c = loadEvalCase(dir);
+  Mesh target = readMesh(dir + "/neutral.obj");
+  const Landmarks tl = readLandmarks(dir + "/landmarks.json", target);
+  Vec3 centre = Vec3::Zero();
+  for (const Vec3& x : target.positions) centre += x / static_cast<double>(target.vertexCount());
+  auto deeper = [&](Points x) {
+    for (Vec3& p : x) p.z() = centre.z() + 1.2 * (p.z() - centre.z());
+    return x;
+  };
+  target.positions = deeper(target.positions);
+  c.neutral = target.positions;
+
+  const IctBase& b = ictBase();
+  const TransferSetup setup(b.base.neutral, b.lms, target, tl, registrationSettings());
+  double err = 0, motion = 0;
+  for (const std::string e : {"eyeBlink_L", "eyeBlink_R", "jawOpen", "mouthSmile_L"}) {
+    const Points truth = deeper(c.truth(e));
+    Points pred = setup.transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
+    for (size_t v = 0; v < pred.size(); ++v) pred[v] += target.positions[v];
+    const EvalRow r = scoreExpression(c, e, truth, pred);
+    std::printf("%s 1.2x deeper: %s E_rel %.3f\n", GetParam().name, e.c_str(), r.eRel);
+    err += r.sumErr;
+    motion += r.sumMotion;
+    EXPECT_LE(r.eRel, e == "jawOpen" ? 0.08 : 0.15) << e;
+  }
+  EXPECT_LE(err / motion, 0.08);
+}
+
 INSTANTIATE_TEST_SUITE_P(Shared, IctCases,
                          ::testing::Values(Threshold{"dev_remesh_id", 0.16}, Threshold{"dev_dense_id", 0.08},
                                            Threshold{"dev_moved", 0.11}),

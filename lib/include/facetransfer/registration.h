@@ -51,6 +51,16 @@ struct RegistrationParams {
   /// decays as (stiffness ratio)^landmarkDecay, so landmarks start the fit
   /// and the surfaces finish it: misplaced landmarks then matter little.
   double landmarkWeight = 50, landmarkDecay = 3;
+  /// In the affine stage, the landmarks' weight across the face (height and
+  /// width) never falls below this; in depth, where they span only ~3 cm,
+  /// it decays to landmarkWeight and the surfaces decide. The surfaces'
+  /// point-to-plane pull leaves the along-surface placement to the
+  /// landmarks, and at the decayed weight a target identity whose shape
+  /// pulls it shorter than its landmarks (dev_remesh_id) lost its eyes
+  /// (eyeBlink_L 0.070 -> 0.187). ICT cases, pooled E_rel: plain
+  /// 0.029/0.042/0.031 -> 0.028/0.042/0.033, 1.2x deeper 0.035/0.093/0.079
+  /// -> 0.033/0.053/0.039 (300: dev_moved's brows 0.067 for 0.060).
+  double landmarkInPlaneWeight = 1000;
   /// The four lid landmarks' share of landmarkWeight. The eye openings'
   /// rims already pull the base's lids onto the target's (boundaryWeight),
   /// so a lid landmark adds little where it is right and drags the lid where
