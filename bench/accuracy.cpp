@@ -7,7 +7,7 @@
 // Prints one row per case, variant and method. Not part of ctest.
 //
 //   build/bin/facetransfer_accuracy [--shared DIR] [--methods registration,vertex,cluster]
-//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,noise,refined,coarse,coarse-even,zup,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR]
+//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,coarse,coarse-even,zup,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR]
 //                                   [--noise-only k,..]  (key points the noise moves: 0-13 landmarks, 14 forehead, 15 chin)
 //                                   [--stiffness-start A] [--stiffness-end A] [--steps N]
 //                                   [--iterations N] [--landmark-weight W] [--motion-scale similarity|affine|auto]
@@ -85,6 +85,14 @@ Case stretched(const Case& in, const Vec3& factors, const std::string& tag) {
   f(c.target.positions);
   for (auto& [name, t] : c.truth) f(t);
   return c;
+}
+
+// "scale=AxBxC": any stretch along the case's axes (scale=1x0.85x1: 15% shorter).
+Vec3 scaleFactors(const std::string& step) {
+  Vec3 f;
+  if (std::sscanf(step.c_str(), "scale=%lfx%lfx%lf", &f.x(), &f.y(), &f.z()) != 3 || !(f.minCoeff() > 0))
+    throw std::runtime_error("variant '" + step + "' is not scale=AxBxC with positive factors");
+  return f;
 }
 
 // x -> s R x + t on the neutral and on every truth shape: another DCC's
@@ -274,7 +282,7 @@ int main(int argc, char** argv) {
     else if (a == "--motion-scale")
       gTuning.motionScale = v == "similarity" ? MotionScale::Similarity : v == "affine" ? MotionScale::Affine : MotionScale::Auto;
     else {
-      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,noise,refined,coarse,coarse-even,zup,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,coarse,coarse-even,zup,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S]\n", argv[0]);
       return 2;
     }
   }
@@ -304,6 +312,7 @@ int main(int argc, char** argv) {
           else if (step == "stretch-xy") v = stretched(v, Vec3(0.92, 1.18, 1.0), step);
           else if (step == "stretch-z") v = stretched(v, Vec3(1.0, 1.0, 1.2), step);
           else if (step == "stretch-x") v = stretched(v, Vec3(1.2, 1.0, 1.0), step);
+          else if (step.rfind("scale=", 0) == 0) v = stretched(v, scaleFactors(step), step);
           else if (step == "noise") v = noisy(v, gNoiseSeed);
           else if (step == "refined") v = refined(v);
           else if (step == "zup") v = zUp(v);
