@@ -337,7 +337,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   // The surfaces pull point to plane: a closest point says how far off the
   // surface a vertex is, not where along it it belongs, and as a point goal
   // it held the fit where it was, so a face 1.2x deeper crept towards its
-  // depth by ~0.5% an iteration (1.11x after the 8). Along the surface the
+  // depth by ~0.5% an iteration (~1.1x after the 8). Along the surface the
   // landmarks decide: they span the face's height and width well and its
   // depth poorly (~3 cm), so across the face their weight stays at
   // landmarkInPlaneWeight while in depth it hands over to the surfaces.

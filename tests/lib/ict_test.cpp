@@ -180,7 +180,7 @@ TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTarget) {
 // for dev_moved an axis oblique to the face), its truth stretched alike. The
 // landmarks span only ~3 cm in depth, so the surfaces must find the stretch;
 // with closest points as point goals the affine stage crept towards it and
-// read 1.09x on dev_dense_id (pooled E_rel 0.093, jawOpen 0.098).
+// read ~1.1x on dev_dense_id (pooled E_rel 0.093, jawOpen 0.098).
 TEST_P(IctCases, RegistrationCarriesAFaceStretchedInDepth) {
   const std::string dir = test::ictDir() + "/targets/" + GetParam().name;
   EvalCase c = loadEvalCase(dir);
