@@ -7,7 +7,7 @@
 // Prints one row per case, variant and method. Not part of ctest.
 //
 //   build/bin/facetransfer_accuracy [--shared DIR] [--methods registration,vertex,cluster]
-//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,coarse,coarse-even,zup,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR]
+//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,coarse,coarse-even,coarse-snap,coarse-even-snap,zup,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR]
 //                                   [--noise-only k,..]  (key points the noise moves: 0-13 landmarks, 14 forehead, 15 chin)
 //                                   [--stiffness-start A] [--stiffness-end A] [--steps N]
 //                                   [--iterations N] [--landmark-weight W] [--motion-scale similarity|affine|auto]
@@ -162,13 +162,14 @@ Case refined(const Case& in) {
 
 // The target decimated to about gCoarseVertices vertices (bench/coarsen.h),
 // as a game or crowd head is coarser than the ICT cases. The landmarks and
-// scale points are kept; every kept vertex keeps its truth and mask bit.
+// scale points are kept, or with `snapped` moved to the kept vertex nearest
+// them; every kept vertex keeps its truth and mask bit.
 size_t gCoarseVertices = 2500;
 
-Case coarse(const Case& in, bool uniform) {
+Case coarse(const Case& in, bool uniform, bool snapped = false) {
   Case c = in;
-  c.name += uniform ? "+coarse-even" : "+coarse";
-  const bench::Coarse k = bench::decimate(in.target, gCoarseVertices, in.lms, uniform);
+  c.name += std::string(uniform ? "+coarse-even" : "+coarse") + (snapped ? "-snap" : "");
+  const bench::Coarse k = bench::decimate(in.target, gCoarseVertices, in.lms, uniform, !snapped);
   c.target = k.mesh;
   c.lms = k.landmarks;
   c.mask = k.kept(in.mask);
@@ -267,6 +268,7 @@ int main(int argc, char** argv) {
     else if (a == "--target-term") gTuning.registration.targetTermWeight = std::stod(v);
     else if (a == "--landmark-decay") gTuning.registration.landmarkDecay = std::stod(v);
     else if (a == "--landmark-in-plane") gTuning.registration.landmarkInPlaneWeight = std::stod(v);
+    else if (a == "--rim-reach") gTuning.registration.rimReach = std::stod(v);
     else if (a == "--lid-share") gTuning.registration.lidLandmarkShare = std::stod(v);
     else if (a == "--fit-reach") gTuning.registration.fitReach = std::stod(v);
     else if (a == "--goal-normal-weight") gTuning.registration.goalNormalWeight = std::stod(v);
@@ -282,7 +284,7 @@ int main(int argc, char** argv) {
     else if (a == "--motion-scale")
       gTuning.motionScale = v == "similarity" ? MotionScale::Similarity : v == "affine" ? MotionScale::Affine : MotionScale::Auto;
     else {
-      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,coarse,coarse-even,zup,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,coarse,coarse-even,coarse-snap,coarse-even-snap,zup,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S]\n", argv[0]);
       return 2;
     }
   }
@@ -318,6 +320,8 @@ int main(int argc, char** argv) {
           else if (step == "zup") v = zUp(v);
           else if (step == "coarse") v = coarse(v, false);
           else if (step == "coarse-even") v = coarse(v, true);
+          else if (step == "coarse-snap") v = coarse(v, false, true);
+          else if (step == "coarse-even-snap") v = coarse(v, true, true);
           else throw std::runtime_error("unknown variant '" + step + "'");
         }
         if (!gDump.empty()) dump(v);

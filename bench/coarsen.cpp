@@ -54,16 +54,18 @@ class ModKeepBoundaryT : public OpenMesh::Decimater::ModBaseT<M> {
 
 }  // namespace
 
-Coarse decimate(const Mesh& m, size_t vertices, const Landmarks& lms, bool uniform) {
+Coarse decimate(const Mesh& m, size_t vertices, const Landmarks& lms, bool uniform, bool keepLandmarks) {
   const Triangulation t = triangulate(m);
   CoarseMesh om;
   std::vector<CoarseMesh::VertexHandle> vh;
   vh.reserve(m.vertexCount());
   for (const Vec3& p : m.positions) vh.push_back(om.add_vertex(CoarseMesh::Point(p.x(), p.y(), p.z())));
   for (const auto& tri : t.tris) om.add_face(vh[tri[0]], vh[tri[1]], vh[tri[2]]);
-  for (int v : lms.vertex) om.status(vh[static_cast<size_t>(v)]).set_locked(true);
-  om.status(vh[static_cast<size_t>(lms.forehead)]).set_locked(true);
-  om.status(vh[static_cast<size_t>(lms.chin)]).set_locked(true);
+  if (keepLandmarks) {
+    for (int v : lms.vertex) om.status(vh[static_cast<size_t>(v)]).set_locked(true);
+    om.status(vh[static_cast<size_t>(lms.forehead)]).set_locked(true);
+    om.status(vh[static_cast<size_t>(lms.chin)]).set_locked(true);
+  }
   om.update_normals();
 
   OpenMesh::Decimater::DecimaterT<CoarseMesh> dec(om);
@@ -101,10 +103,20 @@ Coarse decimate(const Mesh& m, size_t vertices, const Landmarks& lms, bool unifo
     for (auto v : om.fv_range(f)) poly.push_back(c.newIndex[static_cast<size_t>(v.idx())]);
     c.mesh.addPolygon(poly);
   }
+  // A removed landmark vertex goes to the kept vertex nearest it.
+  auto remap = [&](int v) {
+    if (c.newIndex[static_cast<size_t>(v)] >= 0) return c.newIndex[static_cast<size_t>(v)];
+    const Vec3& p = m.positions[static_cast<size_t>(v)];
+    int best = 0;
+    for (size_t k = 0; k < c.mesh.positions.size(); ++k)
+      if ((c.mesh.positions[k] - p).squaredNorm() < (c.mesh.positions[static_cast<size_t>(best)] - p).squaredNorm())
+        best = static_cast<int>(k);
+    return best;
+  };
   c.landmarks = lms;
-  for (int& v : c.landmarks.vertex) v = c.newIndex[static_cast<size_t>(v)];
-  c.landmarks.forehead = c.newIndex[static_cast<size_t>(lms.forehead)];
-  c.landmarks.chin = c.newIndex[static_cast<size_t>(lms.chin)];
+  for (int& v : c.landmarks.vertex) v = remap(v);
+  c.landmarks.forehead = remap(lms.forehead);
+  c.landmarks.chin = remap(lms.chin);
   return c;
 }
 

@@ -27,11 +27,15 @@ struct Coarse {
   }
 };
 
-// Down to about `vertices` vertices; the landmarks' and scale points'
-// vertices are never removed. By default the quadric error picks the
+// Down to about `vertices` vertices. By default the quadric error picks the
 // collapses, which keeps vertices where the surface bends (eyes, lips), as a
 // decimated game head does; `uniform` collapses the shortest edges first,
 // which gives about even edges everywhere, as a coarse isotropic remesh does.
-Coarse decimate(const Mesh& m, size_t vertices, const Landmarks& lms, bool uniform = false);
+// With `keepLandmarks` the landmarks' and scale points' vertices are never
+// removed; without, each then goes to the kept vertex nearest it, as the ICT
+// cases' landmarks went to the target vertex nearest the base's (on a coarse
+// mesh up to half an edge off, or on the other lip).
+Coarse decimate(const Mesh& m, size_t vertices, const Landmarks& lms, bool uniform = false,
+                bool keepLandmarks = true);
 
 }  // namespace ft::bench

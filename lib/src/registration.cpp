@@ -186,6 +186,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
 
   // The target's boundary, for pulling the base's openings onto the target's.
   const BoundaryCurve targetBoundary(ttris, tSide);
+  double rimReject = 0;  // how far a base rim vertex reaches for the target's rim
 
   Registration out;
   Points X = B;  // the fitted base
@@ -248,6 +249,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
                normalsAgree(targetNormals[j], hitNormal(xNormals, btris[static_cast<size_t>(h.tri)], h.bary), cosMax);
     }
     reject = std::max(4.0 * median(bd), 1e-3);
+    rimReject = prm.rimReach * reject;
     for (size_t i = 0; i < n; ++i)
       if (bOk[i] && bh[i].dist2 > reject * reject) bOk[i] = 0;
     for (size_t j : targetSample)
@@ -419,7 +421,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
         for (size_t i = 0; i < n; ++i) {
           if (!pullsBoundary(i)) continue;
           const SurfaceHit h = targetBoundary.closest(T, X[i], bSide[i]);
-          const Vec3 goal = h.tri >= 0 && h.dist2 <= reject * reject ? h.point : X[i];
+          const Vec3 goal = h.tri >= 0 && h.dist2 <= rimReject * rimReject ? h.point : X[i];
           rhs.row(static_cast<Eigen::Index>(i)) += prm.boundaryWeight * (goal - B0[i]).transpose();
         }
       const Eigen::MatrixXd U = solver.solve(rhs);

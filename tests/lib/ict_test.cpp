@@ -176,6 +176,35 @@ TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTarget) {
   EXPECT_LE(err / motion, 0.06);
 }
 
+// The same coarse targets, but made as the ICT cases' landmarks were: each
+// landmark on the target vertex nearest the base's, so on a 2500-vertex
+// head up to half an edge off (dev_dense_id's upper lid landmarks land on
+// the eye openings' rims). The base's upper rims were then left 2-3 mm from
+// the target's, beyond the matches' rejection distance, and never pulled
+// onto them (eyeBlink 0.32 to 0.38); the rims now reach twice as far as
+// other matches. dev_moved's left blink is still over the 0.15 here.
+TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTargetWithSnappedLandmarks) {
+  const std::string dir = test::ictDir() + "/targets/" + GetParam().name;
+  const Mesh full = readMesh(dir + "/neutral.obj");
+  const Landmarks fl = readLandmarks(dir + "/landmarks.json", full);
+  const bench::Coarse k = bench::decimate(full, 2500, fl, true, false);
+  const EvalCase fullCase = loadEvalCase(dir);
+  EvalCase c = fullCase;
+  c.neutral = k.mesh.positions;
+  c.mask = k.kept(fullCase.mask);
+
+  const IctBase& b = ictBase();
+  const TransferSetup setup(b.base.neutral, b.lms, k.mesh, k.landmarks, registrationSettings());
+  const double bar = std::string(GetParam().name) == "dev_moved" ? 0.18 : 0.15;
+  for (const std::string e : {"eyeBlink_L", "eyeBlink_R"}) {
+    Points pred = setup.transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
+    for (size_t v = 0; v < pred.size(); ++v) pred[v] += k.mesh.positions[v];
+    const EvalRow r = scoreExpression(c, e, k.kept(fullCase.truth(e)), pred);
+    std::printf("%s coarse, snapped landmarks: %s E_rel %.3f\n", GetParam().name, e.c_str(), r.eRel);
+    EXPECT_LE(r.eRel, bar) << e;
+  }
+}
+
 // A face 1.2x deeper than the case (about its centroid, along its own z:
 // for dev_moved an axis oblique to the face), its truth stretched alike. The
 // landmarks span only ~3 cm in depth, so the surfaces must find the stretch;

@@ -70,6 +70,18 @@ struct RegistrationParams {
   double lidLandmarkShare = 0.5;
   /// Weight of a base boundary vertex pulled onto the target's boundary.
   double boundaryWeight = 5;
+  /// A base rim vertex is pulled onto the target's rim (its own side of the
+  /// opening) from up to this many times the matches' rejection distance
+  /// (4x their median). At 1, a coarse target whose upper lid landmarks sat
+  /// on its rims left the base's upper rims 2-3 mm off (~1.6 mm reach), out
+  /// of reach for the whole fit: eyeBlink_L/R 0.321/0.381 on dev_dense_id
+  /// at 2500 vertices with landmarks snapped to the nearest kept vertex;
+  /// 0.131/0.134 at 2. Plain ICT cases unchanged (pooled 0.027/0.042/0.033).
+  /// A fixed reach of 1.5% of the face length fixed it as well but pulled
+  /// a full head's lids towards its eye sockets, where the fit is so close
+  /// that the rejection distance is ~0.1 mm (left lashes' blink 0.39 ->
+  /// 0.48). The final rim-to-rim correspondence keeps the rejection distance.
+  double rimReach = 2;
   /// Weight of the target-to-base closest points in the affine fit (per
   /// target vertex, relative to the base-to-target ones after both are
   /// normalized by vertex count).
