@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
 
 using namespace ft;
@@ -144,26 +145,39 @@ TEST_P(IctCases, RegistrationBarelyMovesWhenEveryLandmarkIsOff3mm) {
 // Before the rims were matched as rims (target rim -> closest point of the
 // base's rim, and the base's rim pulled onto the target's rim edges rather
 // than its few vertices) the blinks here were 0.14 to 0.26.
-TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTarget) {
-  const std::string dir = test::ictDir() + "/targets/" + GetParam().name;
-  const Mesh full = readMesh(dir + "/neutral.obj");
-  const Landmarks fl = readLandmarks(dir + "/landmarks.json", full);
-  const bench::Coarse k = bench::decimate(full, 3000, fl, true);
-  ASSERT_LE(k.mesh.vertexCount(), 3010u);
-  const EvalCase fullCase = loadEvalCase(dir);
-  EvalCase c = fullCase;
-  c.neutral = k.mesh.positions;
-  c.mask = k.kept(fullCase.mask);
+// A shared case decimated by even edges (bench/coarsen.h), its truth and
+// mask on the kept vertices, and the registration set up onto it.
+struct CoarseCase {
+  bench::Coarse k;
+  EvalCase full, c;
+  std::unique_ptr<TransferSetup> setup;
 
-  const IctBase& b = ictBase();
-  const TransferSetup setup(b.base.neutral, b.lms, k.mesh, k.landmarks, registrationSettings());
+  CoarseCase(const std::string& name, size_t vertices, bool keepLandmarks) {
+    const std::string dir = test::ictDir() + "/targets/" + name;
+    const Mesh m = readMesh(dir + "/neutral.obj");
+    k = bench::decimate(m, vertices, readLandmarks(dir + "/landmarks.json", m), true, keepLandmarks);
+    full = loadEvalCase(dir);
+    c = full;
+    c.neutral = k.mesh.positions;
+    c.mask = k.kept(full.mask);
+    const IctBase& b = ictBase();
+    setup = std::make_unique<TransferSetup>(b.base.neutral, b.lms, k.mesh, k.landmarks, registrationSettings());
+  }
+  EvalRow score(const std::string& e) const {
+    const IctBase& b = ictBase();
+    Points pred = setup->transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
+    for (size_t v = 0; v < pred.size(); ++v) pred[v] += k.mesh.positions[v];
+    return scoreExpression(c, e, k.kept(full.truth(e)), pred);
+  }
+};
+
+TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTarget) {
+  const CoarseCase cc(GetParam().name, 3000, true);
+  ASSERT_LE(cc.k.mesh.vertexCount(), 3010u);
   double err = 0, motion = 0;
   for (const std::string e : {"eyeBlink_L", "eyeBlink_R", "jawOpen", "mouthSmile_L"}) {
-    const Points truth = k.kept(fullCase.truth(e));
-    Points pred = setup.transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
-    for (size_t v = 0; v < pred.size(); ++v) pred[v] += k.mesh.positions[v];
-    const EvalRow r = scoreExpression(c, e, truth, pred);
-    std::printf("%s coarse (%zu vertices): %s E_rel %.3f\n", GetParam().name, k.mesh.vertexCount(), e.c_str(), r.eRel);
+    const EvalRow r = cc.score(e);
+    std::printf("%s coarse (%zu vertices): %s E_rel %.3f\n", GetParam().name, cc.k.mesh.vertexCount(), e.c_str(), r.eRel);
     err += r.sumErr;
     motion += r.sumMotion;
     if (e.rfind("eyeBlink", 0) == 0) {
@@ -184,22 +198,10 @@ TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTarget) {
 // onto them (eyeBlink 0.32 to 0.38); the rims now reach twice as far as
 // other matches. dev_moved's left blink is still over the 0.15 here.
 TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTargetWithSnappedLandmarks) {
-  const std::string dir = test::ictDir() + "/targets/" + GetParam().name;
-  const Mesh full = readMesh(dir + "/neutral.obj");
-  const Landmarks fl = readLandmarks(dir + "/landmarks.json", full);
-  const bench::Coarse k = bench::decimate(full, 2500, fl, true, false);
-  const EvalCase fullCase = loadEvalCase(dir);
-  EvalCase c = fullCase;
-  c.neutral = k.mesh.positions;
-  c.mask = k.kept(fullCase.mask);
-
-  const IctBase& b = ictBase();
-  const TransferSetup setup(b.base.neutral, b.lms, k.mesh, k.landmarks, registrationSettings());
+  const CoarseCase cc(GetParam().name, 2500, false);
   const double bar = std::string(GetParam().name) == "dev_moved" ? 0.18 : 0.15;
   for (const std::string e : {"eyeBlink_L", "eyeBlink_R"}) {
-    Points pred = setup.transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
-    for (size_t v = 0; v < pred.size(); ++v) pred[v] += k.mesh.positions[v];
-    const EvalRow r = scoreExpression(c, e, k.kept(fullCase.truth(e)), pred);
+    const EvalRow r = cc.score(e);
     std::printf("%s coarse, snapped landmarks: %s E_rel %.3f\n", GetParam().name, e.c_str(), r.eRel);
     EXPECT_LE(r.eRel, bar) << e;
   }
