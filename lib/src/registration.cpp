@@ -186,7 +186,6 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
 
   // The target's boundary, for pulling the base's openings onto the target's.
   const BoundaryCurve targetBoundary(ttris, tSide);
-  double rimReject = 0;  // how far a base rim vertex reaches for the target's rim
 
   Registration out;
   Points X = B;  // the fitted base
@@ -249,7 +248,6 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
                normalsAgree(targetNormals[j], hitNormal(xNormals, btris[static_cast<size_t>(h.tri)], h.bary), cosMax);
     }
     reject = std::max(4.0 * median(bd), 1e-3);
-    rimReject = prm.rimReach * reject;
     for (size_t i = 0; i < n; ++i)
       if (bOk[i] && bh[i].dist2 > reject * reject) bOk[i] = 0;
     for (size_t j : targetSample)
@@ -345,6 +343,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   // landmarkInPlaneWeight while in depth it hands over to the surfaces.
   const Vec3 depth = leastSpreadAxis(B, bIn.keyPoints);
   const Eigen::Matrix3d depthPart = depth * depth.transpose();
+  const Eigen::Matrix3d acrossPart = Eigen::Matrix3d::Identity() - depthPart;
   Eigen::Matrix3d affineLinear = Eigen::Matrix3d::Identity();
   for (int it = 0; it < prm.affineIterations; ++it) {
     // The landmarks lead at first (their affine fit meets a stretched face
@@ -363,7 +362,6 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
         const auto& l = th[j].bary;
         sys.addPlane(hom(l[0] * B[t[0]] + l[1] * B[t[1]] + l[2] * B[t[2]]), T[j], targetNormals[j], targetWeight);
       }
-    const Eigen::Matrix3d acrossPart = Eigen::Matrix3d::Identity() - depthPart;
     for (size_t k = 0; k < bIn.keyPoints.size(); ++k) {
       const Eigen::Matrix3d W =
           share[k] * (std::max(landmarkWeight, prm.landmarkInPlaneWeight) * acrossPart + landmarkWeight * depthPart);
@@ -421,7 +419,8 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
         for (size_t i = 0; i < n; ++i) {
           if (!pullsBoundary(i)) continue;
           const SurfaceHit h = targetBoundary.closest(T, X[i], bSide[i]);
-          const Vec3 goal = h.tri >= 0 && h.dist2 <= rimReject * rimReject ? h.point : X[i];
+          const double reach = prm.rimReach * reject;
+          const Vec3 goal = h.tri >= 0 && h.dist2 <= reach * reach ? h.point : X[i];
           rhs.row(static_cast<Eigen::Index>(i)) += prm.boundaryWeight * (goal - B0[i]).transpose();
         }
       const Eigen::MatrixXd U = solver.solve(rhs);

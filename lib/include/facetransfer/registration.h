@@ -58,8 +58,8 @@ struct RegistrationParams {
   /// landmarks, and at the decayed weight a target identity whose shape
   /// pulls it shorter than its landmarks (dev_remesh_id) lost its eyes
   /// (eyeBlink_L 0.070 -> 0.187). ICT cases, pooled E_rel: plain
-  /// 0.029/0.042/0.031 -> 0.028/0.042/0.033, 1.2x deeper 0.035/0.093/0.079
-  /// -> 0.033/0.053/0.039 (300: dev_moved's brows 0.067 for 0.060).
+  /// 0.029/0.042/0.031 -> 0.027/0.042/0.033, 1.2x deeper 0.035/0.093/0.079
+  /// -> 0.034/0.052/0.039 (300: dev_moved's brows 0.067 for 0.060).
   double landmarkInPlaneWeight = 1000;
   /// The four lid landmarks' share of landmarkWeight. The eye openings'
   /// rims already pull the base's lids onto the target's (boundaryWeight),
