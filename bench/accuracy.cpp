@@ -2,12 +2,13 @@
 // (../shared/data/ict/targets), per expression group, and on harder variants
 // of each case made here: the target stretched along one axis (its truth
 // stretched with it), and every target landmark moved ~3 mm along the
-// surface; optionally ("refined") the target subdivided to 4x its vertices,
-// or ("coarse") decimated to --coarse-vertices.
+// surface; optionally ("refined") the target subdivided to 4x its vertices
+// ("smooth": by the butterfly scheme, so the new vertices round off the
+// surface), or ("coarse") decimated to --coarse-vertices.
 // Prints one row per case, variant and method. Not part of ctest.
 //
 //   build/bin/facetransfer_accuracy [--shared DIR] [--methods registration,vertex,cluster]
-//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,coarse,coarse-even,coarse-snap,coarse-even-snap,zup,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR]
+//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,zup,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR]
 //                                   [--noise-only k,..]  (key points the noise moves: 0-13 landmarks, 14 forehead, 15 chin)
 //                                   [--stiffness-start A] [--stiffness-end A] [--steps N]
 //                                   [--iterations N] [--landmark-weight W] [--motion-scale similarity|affine|auto]
@@ -177,6 +178,22 @@ Case coarse(const Case& in, bool uniform, bool snapped = false) {
   return c;
 }
 
+// The target refined by the butterfly scheme, as a production head that was
+// subdivided once: a smooth surface through the original vertices, which
+// alone are scored (the new ones have no truth; they do not move in it).
+Case smooth(const Case& in) {
+  Case c = in;
+  c.name += "+smooth";
+  c.target = bench::butterflyRefine(in.target);
+  c.mask.resize(c.target.vertexCount(), 0);
+  for (auto& [name, t] : c.truth) {
+    const size_t n = t.size();
+    t.resize(c.target.vertexCount());
+    for (size_t v = n; v < t.size(); ++v) t[v] = c.target.positions[v];
+  }
+  return c;
+}
+
 struct Score {
   double err = 0, motion = 0;
   void add(double e, double m) { err += e, motion += m; }
@@ -284,7 +301,7 @@ int main(int argc, char** argv) {
     else if (a == "--motion-scale")
       gTuning.motionScale = v == "similarity" ? MotionScale::Similarity : v == "affine" ? MotionScale::Affine : MotionScale::Auto;
     else {
-      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,coarse,coarse-even,coarse-snap,coarse-even-snap,zup,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,zup,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S]\n", argv[0]);
       return 2;
     }
   }
@@ -317,6 +334,7 @@ int main(int argc, char** argv) {
           else if (step.rfind("scale=", 0) == 0) v = stretched(v, scaleFactors(step), step);
           else if (step == "noise") v = noisy(v, gNoiseSeed);
           else if (step == "refined") v = refined(v);
+          else if (step == "smooth") v = smooth(v);
           else if (step == "zup") v = zUp(v);
           else if (step == "coarse") v = coarse(v, false);
           else if (step == "coarse-even") v = coarse(v, true);

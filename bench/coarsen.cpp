@@ -6,6 +6,7 @@
 #include <OpenMesh/Tools/Decimater/ModEdgeLengthT.hh>
 #include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
+#include <OpenMesh/Tools/Subdivider/Uniform/ModifiedButterFlyT.hh>
 
 #include <algorithm>
 
@@ -118,6 +119,32 @@ Coarse decimate(const Mesh& m, size_t vertices, const Landmarks& lms, bool unifo
   c.landmarks.forehead = remap(lms.forehead);
   c.landmarks.chin = remap(lms.chin);
   return c;
+}
+
+Mesh butterflyRefine(const Mesh& m) {
+  const Triangulation t = triangulate(m);
+  CoarseMesh om;
+  std::vector<CoarseMesh::VertexHandle> vh;
+  vh.reserve(m.vertexCount());
+  for (const Vec3& p : m.positions) vh.push_back(om.add_vertex(CoarseMesh::Point(p.x(), p.y(), p.z())));
+  for (const auto& tri : t.tris) om.add_face(vh[tri[0]], vh[tri[1]], vh[tri[2]]);
+  OpenMesh::Subdivider::Uniform::ModifiedButterflyT<CoarseMesh> butterfly;
+  butterfly.attach(om);
+  butterfly(1);
+  butterfly.detach();
+  // New vertices come after the old ones, which the scheme does not move.
+  Mesh out;
+  out.name = m.name;
+  for (auto v : om.vertices()) {
+    const auto& p = om.point(v);
+    out.positions.push_back(Vec3(p[0], p[1], p[2]));
+  }
+  for (auto f : om.faces()) {
+    std::vector<int> poly;
+    for (auto v : om.fv_range(f)) poly.push_back(v.idx());
+    out.addPolygon(poly);
+  }
+  return out;
 }
 
 }  // namespace ft::bench

@@ -39,3 +39,10 @@ Coarse decimate(const Mesh& m, size_t vertices, const Landmarks& lms, bool unifo
                 bool keepLandmarks = true);
 
 }  // namespace ft::bench
+
+namespace ft::bench {
+// The mesh refined once by the modified butterfly scheme (OpenMesh): an
+// interpolating subdivision, so the original vertices keep their indices and
+// positions and the new ones lie on a smooth surface through them.
+Mesh butterflyRefine(const Mesh& m);
+}  // namespace ft::bench
