@@ -53,15 +53,21 @@ class ModKeepBoundaryT : public OpenMesh::Decimater::ModBaseT<M> {
   }
 };
 
-}  // namespace
-
-Coarse decimate(const Mesh& m, size_t vertices, const Landmarks& lms, bool uniform, bool keepLandmarks) {
+// The mesh's triangles into om, its vertices with their indices.
+std::vector<CoarseMesh::VertexHandle> addTriangles(const Mesh& m, CoarseMesh& om) {
   const Triangulation t = triangulate(m);
-  CoarseMesh om;
   std::vector<CoarseMesh::VertexHandle> vh;
   vh.reserve(m.vertexCount());
   for (const Vec3& p : m.positions) vh.push_back(om.add_vertex(CoarseMesh::Point(p.x(), p.y(), p.z())));
   for (const auto& tri : t.tris) om.add_face(vh[tri[0]], vh[tri[1]], vh[tri[2]]);
+  return vh;
+}
+
+}  // namespace
+
+Coarse decimate(const Mesh& m, size_t vertices, const Landmarks& lms, bool uniform, bool keepLandmarks) {
+  CoarseMesh om;
+  const std::vector<CoarseMesh::VertexHandle> vh = addTriangles(m, om);
   if (keepLandmarks) {
     for (int v : lms.vertex) om.status(vh[static_cast<size_t>(v)]).set_locked(true);
     om.status(vh[static_cast<size_t>(lms.forehead)]).set_locked(true);
@@ -122,12 +128,8 @@ Coarse decimate(const Mesh& m, size_t vertices, const Landmarks& lms, bool unifo
 }
 
 Mesh butterflyRefine(const Mesh& m) {
-  const Triangulation t = triangulate(m);
   CoarseMesh om;
-  std::vector<CoarseMesh::VertexHandle> vh;
-  vh.reserve(m.vertexCount());
-  for (const Vec3& p : m.positions) vh.push_back(om.add_vertex(CoarseMesh::Point(p.x(), p.y(), p.z())));
-  for (const auto& tri : t.tris) om.add_face(vh[tri[0]], vh[tri[1]], vh[tri[2]]);
+  addTriangles(m, om);
   OpenMesh::Subdivider::Uniform::ModifiedButterflyT<CoarseMesh> butterfly;
   butterfly.attach(om);
   butterfly(1);
