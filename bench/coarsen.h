@@ -1,8 +1,9 @@
-// Mesh coarsening for the accuracy benchmark: a target decimated to fewer
-// vertices by halfedge collapses (OpenMesh's quadric decimater). A collapse
-// moves no vertex, it only removes one, so every vertex that survives is an
-// original vertex at its original position: its truth, mask bit and
-// landmark role carry over unchanged, and E_rel on the coarse mesh is exact.
+// Mesh coarsening (and one smooth refinement) for the accuracy benchmark: a
+// target decimated to fewer vertices by halfedge collapses (OpenMesh's
+// quadric decimater). A collapse moves no vertex, it only removes one, so
+// every vertex that survives is an original vertex at its original position:
+// its truth, mask bit and landmark role carry over unchanged, and E_rel on
+// the coarse mesh is exact.
 #pragma once
 #include "facetransfer/landmarks.h"
 #include "facetransfer/mesh.h"
@@ -38,11 +39,9 @@ struct Coarse {
 Coarse decimate(const Mesh& m, size_t vertices, const Landmarks& lms, bool uniform = false,
                 bool keepLandmarks = true);
 
-}  // namespace ft::bench
-
-namespace ft::bench {
 // The mesh refined once by the modified butterfly scheme (OpenMesh): an
 // interpolating subdivision, so the original vertices keep their indices and
 // positions and the new ones lie on a smooth surface through them.
 Mesh butterflyRefine(const Mesh& m);
+
 }  // namespace ft::bench

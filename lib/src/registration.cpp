@@ -415,12 +415,12 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
         const auto i = static_cast<size_t>(bIn.keyPoints[k]);
         rhs.row(static_cast<Eigen::Index>(i)) += beta * share[k] * (T[static_cast<size_t>(tIn.keyPoints[k])] - B0[i]).transpose();
       }
+      const double rimReach = prm.rimReach * reject;  // reject follows this iteration's matches
       if (useBoundary)
         for (size_t i = 0; i < n; ++i) {
           if (!pullsBoundary(i)) continue;
           const SurfaceHit h = targetBoundary.closest(T, X[i], bSide[i]);
-          const double reach = prm.rimReach * reject;
-          const Vec3 goal = h.tri >= 0 && h.dist2 <= reach * reach ? h.point : X[i];
+          const Vec3 goal = h.tri >= 0 && h.dist2 <= rimReach * rimReach ? h.point : X[i];
           rhs.row(static_cast<Eigen::Index>(i)) += prm.boundaryWeight * (goal - B0[i]).transpose();
         }
       const Eigen::MatrixXd U = solver.solve(rhs);
