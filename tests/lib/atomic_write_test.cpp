@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -103,16 +104,29 @@ TEST(AtomicWrite, RandomKillsMidWriteOfALargeObj) {
   std::mt19937 rng(6);
   int midWrite = 0;
   const int kills = 10;
-  // On a loaded machine a child can finish before it is seen mid-write, so
-  // try until `kills` kills have landed inside a write (or give up at 60).
-  for (int k = 0; k < 60 && midWrite < kills; ++k) {
+  // writeObj hands the whole file to the stream in one call, which the
+  // kernel copies in a few milliseconds: a kill timed by watching the file
+  // grow would mostly land before or after it (CI once saw 4 of 60). So the
+  // child writes the same OBJ text through writeFileAtomic in 64 KiB pieces
+  // with a pause after each, which leaves the watcher time to kill it at a
+  // chosen size. The kill at every stage is KilledAtEachStage's job.
+  const size_t piece = size_t(64) << 10;
+  int k = 0;
+  for (; k < 60 && midWrite < kills; ++k) {
     const bool toB = k % 2 == 0;
+    const std::string& text = toB ? textB : textA;
     const std::string before = slurp(dest);
-    const size_t killAt = std::uniform_int_distribution<size_t>(1, textB.size() - 1)(rng);
+    const size_t killAt = std::uniform_int_distribution<size_t>(1, text.size() - 1)(rng);
     const pid_t pid = ::fork();
     ASSERT_GE(pid, 0);
     if (pid == 0) {
-      writeObj(dest, mesh, toB ? b : a);
+      writeFileAtomic(dest, [&](std::ostream& os) {
+        for (size_t at = 0; at < text.size(); at += piece) {
+          os.write(text.data() + at, static_cast<std::streamsize>(std::min(piece, text.size() - at)));
+          os.flush();
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+      });
       ::_exit(0);
     }
     // Kill once the temporary holds `killAt` bytes, or when the child is done.
@@ -128,17 +142,17 @@ TEST(AtomicWrite, RandomKillsMidWriteOfALargeObj) {
       if (seen >= killAt || std::chrono::steady_clock::now() - start > std::chrono::seconds(20)) {
         ::kill(pid, SIGKILL);
         ::waitpid(pid, &status, 0);
-        if (seen > 0 && seen < textB.size() - 1) ++midWrite;
+        if (seen > 0 && seen < text.size()) ++midWrite;
         break;
       }
       std::this_thread::sleep_for(std::chrono::microseconds(100));
     }
     const std::string now = slurp(dest);
     EXPECT_TRUE(now == textA || now == textB) << "torn file after kill " << k << ": " << now.size() << " bytes";
-    EXPECT_TRUE(now == before || now == (toB ? textB : textA)) << "kill " << k;
+    EXPECT_TRUE(now == before || now == text) << "kill " << k;
   }
   // The kills must really have landed inside writes.
-  EXPECT_GE(midWrite, kills / 2);
+  EXPECT_GE(midWrite, kills / 2) << "in " << k << " tries";
   writeObj(dest, mesh, b);
   EXPECT_EQ(slurp(dest), textB);
   EXPECT_TRUE(temporariesOf(dest).empty());
