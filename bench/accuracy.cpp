@@ -224,7 +224,7 @@ void run(const BaseModel& base, const Landmarks& bl, const Case& c, const std::s
   Settings s = gTuning;
   s.method = methodFromString(methodName);
   const auto t0 = std::chrono::steady_clock::now();
-  const TransferSetup setup(base.neutral, bl, c.target, c.lms, s);
+  const TransferSetup setup(base, bl, c.target, c.lms, s);
   const double setupS = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Score pooled;
   std::map<std::string, Score> groups, named;

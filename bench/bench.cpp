@@ -227,7 +227,7 @@ void benchTarget(const Options& o, const std::string& spec) {
   if (n <= o.registrationMax) {
     std::unique_ptr<TransferSetup> reg;
     const Timing tRs = medianSeconds(n > 20000 ? 1 : o.runs, [&] {
-      reg = std::make_unique<TransferSetup>(base.neutral, bl, target, tl, Settings{});
+      reg = std::make_unique<TransferSetup>(base, bl, target, tl, Settings{});
     });
     pr.row("setup registration (default)", n, tRs);
   }
@@ -301,7 +301,7 @@ void benchThreads(const Options& o, const std::string& spec) {
     t[threads].push_back(medianSeconds(o.runs, [&] { setup = std::make_unique<TransferSetup>(base.neutral, bl, target, tl, vs); }));
     std::vector<Points> poses;
     t[threads].push_back(medianSeconds(o.runs, [&] { poses = transferPoses(*setup, base); }));
-    t[threads].push_back(medianSeconds(1, [&] { TransferSetup r(base.neutral, bl, target, tl, Settings{}); }));
+    t[threads].push_back(medianSeconds(1, [&] { TransferSetup r(base, bl, target, tl, Settings{}); }));
   }
   setThreadCount(0);
   const char* stages[] = {"setup vertex", "transfer all 53 poses", "setup registration"};

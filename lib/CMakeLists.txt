@@ -23,6 +23,7 @@ add_library(facetransfer_core STATIC
   src/registration.cpp
   src/pieces.cpp
   src/registration_transfer.cpp
+  src/eyelid_closure.cpp
   src/sequence.cpp
   src/surface_index.cpp
   src/shape_aware.cpp

@@ -90,7 +90,7 @@ struct PairArgs {
         ->check(CLI::IsMember({"exact", "fmm", "dijkstra"}))->capture_default_str();
     c->add_option("--smooth-depth", smoothDepth, "k-ring displacement smoothing depth (0 = off)")
         ->check(CLI::Range(0, 10))->capture_default_str();
-    c->add_flag("--no-eyelid-correction", noEyelid, "Do not rescale the eyelid regions to the target's lid gap");
+    c->add_flag("--no-eyelid-correction", noEyelid, "Do not resize the lids' motion to the target's lid gap (vertex method: by the gaps' ratio; registration: so that a blink closes the eye, only where the eyes clearly differ)");
     c->add_option("--cluster-radius", cluster.radius, "Cluster radius r, normalized units")->capture_default_str();
     c->add_option("--cluster-a", cluster.a, "Cluster falloff a")->capture_default_str();
     c->add_option("--cluster-b", cluster.b, "Cluster peak weight b")->capture_default_str();
@@ -133,7 +133,7 @@ LoadedPair loadPair(const PairArgs& a, InputGuard& guard, bool posesRequired = t
   lp.target = readMesh(a.target);
   const Landmarks bl = readLandmarks(a.baseLandmarks, lp.base.neutral);
   const Landmarks tl = readLandmarks(a.targetLandmarks, lp.target);
-  lp.setup = std::make_unique<TransferSetup>(lp.base.neutral, bl, lp.target, tl, a.settings(), progress);
+  lp.setup = std::make_unique<TransferSetup>(lp.base, bl, lp.target, tl, a.settings(), progress);
   if (!quiet) {
     for (const auto& w : lp.setup->warnings()) std::fprintf(stderr, "[facetransfer] warning: %s\n", w.c_str());
     for (const auto& n : lp.setup->notes()) std::fprintf(stderr, "[facetransfer] note: %s\n", n.c_str());

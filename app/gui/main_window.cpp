@@ -260,6 +260,9 @@ QWidget* MainWindow::buildSettingsPanel() {
   smooth_->setRange(0, 10);
   form->addRow(tr("Smoothing rings"), smooth_);
   eyelid_ = new QCheckBox(tr("Eyelid correction"));
+  eyelid_->setToolTip(tr("Size the lids' motion so that a blink closes the target's eyes: vertex method by the "
+                         "lid gaps' ratio; registration only where the target's eyes clearly differ from the "
+                         "base's (see the setup's notes)"));
   form->addRow(eyelid_);
   geodesic_ = new QComboBox;
   geodesic_->addItem(tr("Fast marching"), int(ft::GeodesicAlgorithm::FastMarching));
@@ -286,7 +289,7 @@ QWidget* MainWindow::buildSettingsPanel() {
     for (QWidget* w : {static_cast<QWidget*>(radius_), static_cast<QWidget*>(a_),
                        static_cast<QWidget*>(b_), static_cast<QWidget*>(p_)})
       w->setEnabled(cluster);
-    eyelid_->setEnabled(method_->currentData().toInt() == int(ft::Method::Vertex));
+    eyelid_->setEnabled(!cluster);
   });
   return box;
 }
@@ -1202,7 +1205,7 @@ void MainWindow::writeSettingsWidgets() {
   for (QWidget* w : {static_cast<QWidget*>(radius_), static_cast<QWidget*>(a_),
                      static_cast<QWidget*>(b_), static_cast<QWidget*>(p_)})
     w->setEnabled(cluster);
-  eyelid_->setEnabled(s.method == ft::Method::Vertex);
+  eyelid_->setEnabled(!cluster);
 }
 
 bool MainWindow::setupRunning() const { return watcher_.isRunning(); }
@@ -1247,7 +1250,7 @@ void MainWindow::startSetup() {
       };
     };
     try {
-      auto setup = std::make_shared<ft::TransferSetup>(base->neutral, bl, *target, tl, settings, scaled(0, 0.8));
+      auto setup = std::make_shared<ft::TransferSetup>(*base, bl, *target, tl, settings, scaled(0, 0.8));
       r.poses = ft::transferPoses(*setup, *base, scaled(0.8, 1.0));
       r.setup = std::move(setup);
     } catch (const ft::Cancelled&) {
@@ -1286,8 +1289,13 @@ void MainWindow::onSetupFinished() {
     return;
   }
   progress_->setValue(1000);
-  const QString warn = r.setup->warnings().empty() ? QString()
-                       : QStringLiteral("  (") + QString::fromStdString(r.setup->warnings().front()) + ")";
+  QString warn = r.setup->warnings().empty() ? QString()
+                 : QStringLiteral("  (") + QString::fromStdString(r.setup->warnings().front()) + ")";
+  const auto lids = r.setup->lidScales();
+  if (lids[0] != 1 || lids[1] != 1)
+    warn += tr("; lids' motion scaled by %1 (right) and %2 (left) so that a blink closes the target's eyes")
+                .arg(lids[0], 0, 'f', 2)
+                .arg(lids[1], 0, 'f', 2);
   project_.setSetup(std::move(r.setup), std::move(r.poses));
   statusBar()->showMessage(tr("Setup ready: %1 poses transferred%2").arg(project_.transferredPoses().size()).arg(warn), 6000);
   emit setupFinished(true);

@@ -120,46 +120,61 @@ std::array<std::vector<int>, 2> rims(const BoundaryLoops& b, const std::vector<i
   return {parts[0], parts[1]};
 }
 
-}  // namespace
-
-std::vector<signed char> openingSides(const Points& x, const std::vector<std::array<int, 3>>& tris,
-                                      const std::vector<int>& representative, const std::vector<int>& keyPoints,
-                                      double reach) {
-  const size_t n = x.size();
-  std::vector<signed char> side(n, NoSide);
-  if (keyPoints.size() <= kChin) return side;
-  const std::vector<std::array<int, 3>> wt = welded(tris, representative);
-  const BoundaryLoops b = boundaryLoops(n, wt);
+// The rims of the mouth and eye openings on the welded triangles `wt`.
+std::array<OpeningRims, 3> rimsOf(const Points& x, const std::vector<std::array<int, 3>>& wt,
+                                  const std::vector<int>& keyPoints) {
+  std::array<OpeningRims, 3> out;
+  if (keyPoints.size() <= kChin) return out;
+  const BoundaryLoops b = boundaryLoops(x.size(), wt);
   const auto at = [&](int k) { return x[static_cast<size_t>(keyPoints[static_cast<size_t>(k)])]; };
   const Vec3 upVec = at(kForehead) - at(kChin);
   const double faceLength = upVec.norm();
-  if (!(faceLength > 0)) return side;
+  if (!(faceLength > 0)) return out;
   const Vec3 up = upVec / faceLength;
 
   // Each opening by the midpoint of its two landmarks: the lips' centres, or
   // one eye's upper and lower lid. It must be within 12% of the face length
   // of the loop (a face whose eyes are closed, without holes, has no eye
   // loop); on the ICT faces the mouth's is 7%, the eyes' 4 to 5% away.
-  struct Opening {
-    int upper, lower;
-    signed char upperSide, lowerSide;
-  };
-  const Opening openings[] = {{lm::UpperLip, lm::LowerLip, UpperLipSide, LowerLipSide},
-                              {lm::UpperRightEyelid, lm::LowerRightEyelid, UpperRightLidSide, LowerRightLidSide},
-                              {lm::UpperLeftEyelid, lm::LowerLeftEyelid, UpperLeftLidSide, LowerLeftLidSide}};
+  const std::array<int, 2> openings[] = {{lm::UpperLip, lm::LowerLip},
+                                         {lm::UpperRightEyelid, lm::LowerRightEyelid},
+                                         {lm::UpperLeftEyelid, lm::LowerLeftEyelid}};
   std::vector<char> taken(b.loops.size(), 0);
-  std::vector<int> sources;
-  for (const Opening& o : openings) {
-    const int l = nearestLoop(b, x, 0.5 * (at(o.upper) + at(o.lower)), 0.12 * faceLength, taken);
+  for (size_t o = 0; o < 3; ++o) {
+    const int l = nearestLoop(b, x, 0.5 * (at(openings[o][0]) + at(openings[o][1])), 0.12 * faceLength, taken);
     if (l < 0) continue;
     taken[static_cast<size_t>(l)] = 1;
-    const auto rim = rims(b, b.loops[static_cast<size_t>(l)], x, up);
+    auto rim = rims(b, b.loops[static_cast<size_t>(l)], x, up);
+    out[o].upper = std::move(rim[0]);
+    out[o].lower = std::move(rim[1]);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::array<OpeningRims, 3> openingRims(const Points& x, const std::vector<std::array<int, 3>>& tris,
+                                       const std::vector<int>& representative, const std::vector<int>& keyPoints) {
+  return rimsOf(x, welded(tris, representative), keyPoints);
+}
+
+std::vector<signed char> openingSides(const Points& x, const std::vector<std::array<int, 3>>& tris,
+                                      const std::vector<int>& representative, const std::vector<int>& keyPoints,
+                                      double reach) {
+  const size_t n = x.size();
+  std::vector<signed char> side(n, NoSide);
+  const std::vector<std::array<int, 3>> wt = welded(tris, representative);
+  const std::array<OpeningRims, 3> rim = rimsOf(x, wt, keyPoints);
+  const signed char sideOf[3][2] = {{UpperLipSide, LowerLipSide},
+                                    {UpperRightLidSide, LowerRightLidSide},
+                                    {UpperLeftLidSide, LowerLeftLidSide}};
+  std::vector<int> sources;
+  for (size_t o = 0; o < 3; ++o)
     for (int r = 0; r < 2; ++r)
-      for (int v : rim[static_cast<size_t>(r)]) {
-        side[static_cast<size_t>(v)] = r == 0 ? o.upperSide : o.lowerSide;
+      for (int v : r == 0 ? rim[o].upper : rim[o].lower) {
+        side[static_cast<size_t>(v)] = sideOf[o][r];
         sources.push_back(v);
       }
-  }
 
   // Every vertex within `reach` of a rim along the surface takes the side of
   // the nearest one. Distances along edges never cross an opening, so the

@@ -48,6 +48,10 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
     const double reach = 0.02 * faceLength(x, keys);
     return openingSides(x, face, pieces.representative, keys, reach);
   };
+  // The eyelid step (closeEyelids) measures each eye across its lids.
+  baseLids_ = lidsAcross(baseCommon_, openingRims(baseCommon_, baseFace, basePieces.representative, baseKeyPoints_));
+  targetLids_ =
+      lidsAcross(targetCommon_, openingRims(targetCommon_, targetFace, targetPieces.representative, targetKeyPoints_));
   RegistrationInput b, t;
   b.positions = &baseCommon_;
   b.tris = &baseFace;
@@ -99,6 +103,7 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   // reads as a tilt, so the turn measures from the stretched base.
   const Eigen::Matrix3d realStretch =
       shapeAwareMotion(stretch, settings_.registration.motionDeadZone, settings_.registration.motionFullAt);
+  motionStretch_ = realStretch;
   const Eigen::Matrix3d turn = keyPointTurn(realStretch, settings_.registration.fitRotationShare);
   switch (settings_.motionScale) {
     case MotionScale::Similarity: break;

@@ -43,8 +43,17 @@ void noteDegenerate(std::vector<std::string>& warnings, const Mesh& m, const Tri
 
 }  // namespace
 
-TransferSetup::TransferSetup(const Mesh& base, const Landmarks& bl, const Mesh& target,
-                             const Landmarks& tl, const Settings& settings, const ProgressFn& progress)
+TransferSetup::TransferSetup(const Mesh& base, const Landmarks& bl, const Mesh& target, const Landmarks& tl,
+                             const Settings& settings, const ProgressFn& progress)
+    : TransferSetup(base, bl, target, tl, settings, progress, nullptr) {}
+
+TransferSetup::TransferSetup(const BaseModel& base, const Landmarks& bl, const Mesh& target, const Landmarks& tl,
+                             const Settings& settings, const ProgressFn& progress)
+    : TransferSetup(base.neutral, bl, target, tl, settings, progress, &base.poses) {}
+
+TransferSetup::TransferSetup(const Mesh& base, const Landmarks& bl, const Mesh& target, const Landmarks& tl,
+                             const Settings& settings, const ProgressFn& progress,
+                             const std::vector<Pose>* basePoses)
     : settings_(settings), baseCount_(base.vertexCount()), targetCount_(target.vertexCount()),
       targetName_(target.name) {
   validateLandmarks(bl, base, base.name);
@@ -70,7 +79,10 @@ TransferSetup::TransferSetup(const Mesh& base, const Landmarks& bl, const Mesh& 
   switch (settings.method) {
     case Method::Vertex: buildVertexMap(bt, tt, progress); break;
     case Method::Cluster: buildClusterMap(tt, progress); break;
-    case Method::Registration: buildRegistrationMap(bt, tt, target.positions, progress); break;
+    case Method::Registration:
+      buildRegistrationMap(bt, tt, target.positions, progress);
+      if (settings.eyelidCorrection && basePoses) closeEyelids(*basePoses, base.positions, target.positions);
+      break;
   }
   if (settings.smoothDepth > 0) applySmoothing(tt);
   if (rigid_)

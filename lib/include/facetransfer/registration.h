@@ -36,6 +36,33 @@ std::vector<signed char> openingSides(const Points& positions, const std::vector
                                       const std::vector<int>& representative, const std::vector<int>& keyPoints,
                                       double reach);
 
+/// The rims of one opening: its boundary vertices between the loop's two
+/// corners (not included), the upper rim and the lower. Both are empty for
+/// an opening the face does not have (closed over by triangles).
+struct OpeningRims {
+  std::vector<int> upper, lower;
+};
+
+/// The rims of the mouth, the right eye and the left eye, in that order,
+/// found as openingSides finds them.
+std::array<OpeningRims, 3> openingRims(const Points& positions, const std::vector<std::array<int, 3>>& tris,
+                                       const std::vector<int>& representative, const std::vector<int>& keyPoints);
+
+/// A point on a rim, between two of its vertices: (1 - t) a + t b.
+struct RimPoint {
+  int a = -1, b = -1;
+  double t = 0;
+};
+
+/// An eye opening's middle, halfway between its corners.
+struct LidMiddle {
+  RimPoint upper, lower;  ///< where the upper and the lower rim cross it
+  size_t fewest = 0;      ///< the vertices of the rim with fewer; 0: no opening
+};
+
+/// Per eye (right, left): its opening's middle.
+std::array<LidMiddle, 2> lidsAcross(const Points& positions, const std::array<OpeningRims, 3>& rims);
+
 struct RegistrationParams {
   /// Iterations of the first, global affine fit.
   int affineIterations = 8;

@@ -11,6 +11,7 @@
 #include "facetransfer/regions.h"
 #include "facetransfer/registration.h"
 #include <Eigen/Sparse>
+#include <array>
 #include <memory>
 #include <string>
 
@@ -19,6 +20,7 @@ namespace ft {
 class RigidFollow;
 struct PieceSplit;
 struct BaseModel;
+struct Pose;
 
 enum class Method {
   Vertex,   ///< METHOD.md §4, vertex-based transfer (the main method)
@@ -57,6 +59,13 @@ public:
   TransferSetup(const Mesh& base, const Landmarks& baseLandmarks, const Mesh& target,
                 const Landmarks& targetLandmarks, const Settings& settings,
                 const ProgressFn& progress = {});
+  /// The same with the base's poses, which the registration method's eyelid
+  /// step needs: it finds the pose that closes each eye (a blink) and sizes
+  /// the lids' motion so that it closes the target's eye as far. Without
+  /// them the registration moves the lids as the base's.
+  TransferSetup(const BaseModel& base, const Landmarks& baseLandmarks, const Mesh& target,
+                const Landmarks& targetLandmarks, const Settings& settings,
+                const ProgressFn& progress = {});
 
   /// A base displacement field (base units) as a target one (target units).
   Points transferDisplacement(const Points& baseDisplacement) const;
@@ -88,6 +97,9 @@ public:
   const Settings& settings() const { return settings_; }
   /// Per-target-vertex eyelid magnitude factor (1 outside the lid regions).
   const std::vector<double>& eyelidFactor() const { return eyelidFactor_; }
+  /// Registration's eyelid step: per eye (subject's right, left), the scale
+  /// its lids' motion took so that a blink closes it (1: left as transferred).
+  const std::array<double, 2>& lidScales() const { return lidScales_; }
   /// Things the user should check (degenerate faces skipped, ...).
   const std::vector<std::string>& warnings() const { return warnings_; }
   /// What the setup did that the user may want to know (how extra pieces
@@ -95,6 +107,8 @@ public:
   const std::vector<std::string>& notes() const { return notes_; }
 
 private:
+  TransferSetup(const Mesh& base, const Landmarks& bl, const Mesh& target, const Landmarks& tl,
+                const Settings& settings, const ProgressFn& progress, const std::vector<Pose>* basePoses);
   void buildVertexMap(const Triangulation& bt, const Triangulation& tt, const ProgressFn& pf);
   void buildClusterMap(const Triangulation& tt, const ProgressFn& pf);
   void buildRegistrationMap(const Triangulation& bt, const Triangulation& tt, const Points& targetPositions,
@@ -108,6 +122,9 @@ private:
   /// base's (common frame).
   Eigen::Matrix3d keyPointTurn(const Eigen::Matrix3d& stretch, double share) const;
   void applySmoothing(const Triangulation& tt);
+  /// Registration's eyelid step (eyelid_closure.cpp): scales eyelidFactor_
+  /// so that the base's blink closes the target's eyes as far as the base's.
+  void closeEyelids(const std::vector<Pose>& basePoses, const Points& basePositions, const Points& targetPositions);
   /// map_ from correspondence_, each row scaled by eyelidFactor_.
   void mapFromCorrespondence();
 
@@ -120,6 +137,11 @@ private:
   Regions baseRegions_, targetRegions_;
   Correspondence correspondence_;
   std::vector<double> eyelidFactor_;
+  /// Registration only: per eye (right, left), its opening's middle.
+  /// Registration only: the stretch the motion takes over (common frame).
+  Eigen::Matrix3d motionStretch_ = Eigen::Matrix3d::Identity();
+  std::array<LidMiddle, 2> baseLids_{}, targetLids_{};
+  std::array<double, 2> lidScales_{{1.0, 1.0}};
   Eigen::SparseMatrix<double, Eigen::RowMajor> map_;
   Points fittedBase_;
   Eigen::Matrix3d baseToTarget_;  ///< common-frame displacement -> target units
