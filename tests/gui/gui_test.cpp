@@ -93,6 +93,7 @@ private slots:
   void sideBySideImage();
   void aboutShowsVersion();
   void demoProjectFromBuildTree();
+  void narrowEyesReportTheLidScale();
   void errorHeatmapMatchesEval();
   void errorHeatmapWithoutMask();
   void cleanupTestCase();
@@ -1357,6 +1358,29 @@ void GuiTest::demoProjectFromBuildTree() {
   QVERIFY2(autosave.startsWith(QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation)),
            qPrintable(autosave));
   QVERIFY(!isShippedFile(autosave));
+}
+
+void GuiTest::narrowEyesReportTheLidScale() {
+  // The MediaPipe canonical face's lids are 0.65 of the ICT base's gap: the
+  // setup resizes their motion (eyelid_closure.cpp) and says so.
+  const QString shared = QStringLiteral(FT_SOURCE_DIR "/../shared/data");
+  const QString ict = shared + "/ict/base", mp = shared + "/other/mediapipe_face";
+  if (!QFileInfo::exists(ict + "/neutral.obj") || !QFileInfo::exists(mp + "/canonical_face_model.obj"))
+    QSKIP("../shared/data/ict or ../shared/data/other/mediapipe_face is absent: the lid-scale report is not checked");
+  MainWindow m;
+  m.setPromptsEnabled(false);
+  QVERIFY(m.openBase(ict + "/neutral.obj", ict + "/shapes"));
+  QVERIFY(m.openTarget(mp + "/canonical_face_model.obj"));
+  m.project()->setPoints(Model::Base, toPoints(ft::readLandmarks((ict + "/landmarks.json").toStdString(),
+                                                                  m.project()->base()->neutral)));
+  m.project()->setPoints(Model::Target, toPoints(ft::readLandmarks((mp + "/landmarks.json").toStdString(),
+                                                                    *m.project()->target())));
+  QVERIFY(m.computeSetupBlocking());
+  const auto lids = m.project()->setup()->lidScales();
+  QVERIFY2(lids[0] < 0.85 && lids[1] < 0.85, qPrintable(QStringLiteral("%1 %2").arg(lids[0]).arg(lids[1])));
+  const QString msg = m.statusBar()->currentMessage();
+  QVERIFY2(msg.contains(QStringLiteral("lids' motion scaled by %1 (right)").arg(lids[0], 0, 'f', 2)), qPrintable(msg));
+  m.project()->setModified(false);
 }
 
 namespace {
