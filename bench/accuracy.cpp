@@ -8,7 +8,7 @@
 // Prints one row per case, variant and method. Not part of ctest.
 //
 //   build/bin/facetransfer_accuracy [--shared DIR] [--methods registration,vertex,cluster]
-//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,zup,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR]
+//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR]
 //                                   [--noise-only k,..]  (key points the noise moves: 0-13 landmarks, 14 forehead, 15 chin)
 //                                   [--stiffness-start A] [--stiffness-end A] [--steps N]
 //                                   [--iterations N] [--landmark-weight W] [--motion-scale similarity|affine|auto]
@@ -114,6 +114,15 @@ Case reframed(const Case& in, const Eigen::Matrix3d& R, double s, const Vec3& t,
 Case zUp(const Case& in) {
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(M_PI, Vec3::UnitZ()) * Eigen::AngleAxisd(M_PI / 2, Vec3::UnitX())).toRotationMatrix();
   return reframed(in, R, 0.01, Vec3(0.3, -0.5, 0.1), "zup");
+}
+
+// "turned": a head turned 35 degrees and tipped 10 degrees in its scene, so
+// that its face's axes are none of the file's (same units).
+Case turned(const Case& in) {
+  const Eigen::Matrix3d R =
+      (Eigen::AngleAxisd(35 * M_PI / 180, Vec3::UnitY()) * Eigen::AngleAxisd(10 * M_PI / 180, Vec3::UnitX()))
+          .toRotationMatrix();
+  return reframed(in, R, 1.0, Vec3::Zero(), "turned");
 }
 
 // Key points moved by the noise variant (0-13 landmarks, 14 forehead, 15
@@ -301,7 +310,7 @@ int main(int argc, char** argv) {
     else if (a == "--motion-scale")
       gTuning.motionScale = v == "similarity" ? MotionScale::Similarity : v == "affine" ? MotionScale::Affine : MotionScale::Auto;
     else {
-      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,zup,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S]\n", argv[0]);
       return 2;
     }
   }
@@ -336,6 +345,7 @@ int main(int argc, char** argv) {
           else if (step == "refined") v = refined(v);
           else if (step == "smooth") v = smooth(v);
           else if (step == "zup") v = zUp(v);
+          else if (step == "turned") v = turned(v);
           else if (step == "coarse") v = coarse(v, false);
           else if (step == "coarse-even") v = coarse(v, true);
           else if (step == "coarse-snap") v = coarse(v, false, true);

@@ -97,7 +97,12 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   // map's rotation would tilt the motion by a degree or two where the
   // identities differ (shear read as rotation), which costs more than it gains.
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(r.linear, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Matrix3d stretch = svd.matrixV() * svd.singularValues().asDiagonal() * svd.matrixV().transpose();
+  Eigen::Matrix3d stretch = svd.matrixV() * svd.singularValues().asDiagonal() * svd.matrixV().transpose();
+  // Auto sizing trusts only a clear stretch, along axes a stretch is made
+  // along; --motion-scale affine keeps the fit's map as it is.
+  if (settings_.motionScale == MotionScale::Auto && settings_.registration.stretchSnapDeg > 0)
+    stretch = snapStretchAxes(stretch, {targetFrame_.R, faceAxes()}, settings_.registration.motionDeadZone,
+                              settings_.registration.stretchSnapDeg);
   // The landmarks' rotation was taken before any stretch was known; under
   // a real stretch (beyond the identities' spread, so the dead zone's) it
   // reads as a tilt, so the turn measures from the stretched base.
@@ -117,6 +122,18 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   carryPieces(basePieces, targetPieces, bt, tt, targetFace, targetPositions);
 
   mapFromCorrespondence();
+}
+
+Eigen::Matrix3d TransferSetup::faceAxes() const {
+  const auto key = [&](size_t k) { return baseCommon_[static_cast<size_t>(baseKeyPoints_[k])]; };
+  const Vec3 right = 0.5 * (key(lm::UpperRightEyelid) + key(lm::LowerRightEyelid));
+  const Vec3 left = 0.5 * (key(lm::UpperLeftEyelid) + key(lm::LowerLeftEyelid));
+  const Vec3 x = (left - right).normalized();
+  const Vec3 up = key(kForehead) - key(kChin);
+  const Vec3 y = (up - up.dot(x) * x).normalized();
+  Eigen::Matrix3d F;
+  F << x, y, x.cross(y);
+  return F;
 }
 
 Eigen::Matrix3d TransferSetup::keyPointTurn(const Eigen::Matrix3d& stretch, double share) const {

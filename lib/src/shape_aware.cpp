@@ -1,8 +1,10 @@
 // Issue 7 step 3: how large the transferred motion is, along each axis.
 #include "facetransfer/registration.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace ft {
@@ -41,6 +43,44 @@ Eigen::Matrix3d shapeAwareMotion(const Eigen::Matrix3d& M, double deadZone, doub
     kept[k] = unit * (1 + d * ramp);
   }
   return svd.matrixU() * kept.asDiagonal() * svd.matrixV().transpose();
+}
+
+Eigen::Matrix3d snapStretchAxes(const Eigen::Matrix3d& S, const std::vector<Eigen::Matrix3d>& frames,
+                                double minStretch, double maxAngleDeg) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 * (S + S.transpose()));
+  const Eigen::Vector3d value = eig.eigenvalues();
+  const Eigen::Matrix3d axis = eig.eigenvectors();
+  const double mid = value[1];  // ascending: the middle axis is the face's size
+  if (!(mid > 0)) return S;
+  // The clearest stretch first: it is snapped as found, the next is snapped
+  // and made orthogonal to it, the last completes the frame.
+  std::array<int, 3> order{0, 1, 2};
+  std::sort(order.begin(), order.end(),
+            [&](int i, int j) { return std::abs(value[i] / mid - 1) > std::abs(value[j] / mid - 1); });
+  const double cosMax = std::cos(maxAngleDeg * M_PI / 180);
+  std::vector<Vec3> kept;
+  Eigen::Matrix3d out = Eigen::Matrix3d::Zero();
+  for (int i : order) {
+    Vec3 v = axis.col(i);
+    if (kept.size() < 2 && std::abs(value[i] / mid - 1) > minStretch) {
+      // The first frame with an axis within reach wins, its nearest axis.
+      for (const Eigen::Matrix3d& F : frames) {
+        double best = cosMax;
+        int pick = -1;
+        for (int k = 0; k < 3; ++k)
+          if (std::abs(F.col(k).dot(v)) > best) best = std::abs(F.col(k).dot(v)), pick = k;
+        if (pick >= 0) {
+          v = F.col(pick);
+          break;
+        }
+      }
+    }
+    for (const Vec3& u : kept) v -= v.dot(u) * u;
+    v.normalize();
+    kept.push_back(v);
+    out += value[i] * v * v.transpose();
+  }
+  return out;
 }
 
 }  // namespace ft

@@ -157,6 +157,49 @@ TEST(ShapeAwareMotion, AScaleThatIsNoUnitRatioIsKept) {
   EXPECT_TRUE(shapeAwareMotion(M).isApprox(M, 1e-9));
 }
 
+namespace {
+Eigen::Matrix3d stretchAlong(const Vec3& axis, double factor) {
+  const Vec3 a = axis.normalized();
+  return Eigen::Matrix3d::Identity() + (factor - 1) * a * a.transpose();
+}
+Eigen::Matrix3d turnedAbout(const Vec3& axis, double degrees) {
+  return Eigen::AngleAxisd(degrees * M_PI / 180, axis.normalized()).toRotationMatrix();
+}
+}  // namespace
+
+TEST(SnapStretchAxes, AStretchTiltedByTheIdentitiesSnapsOntoTheFilesAxis) {
+  // 1.2x along y, read 10 degrees off towards z: the lengths stay, the axis is y.
+  const Vec3 tilted = turnedAbout(Vec3::UnitX(), 10) * Vec3::UnitY();
+  const Eigen::Matrix3d S = stretchAlong(tilted, 1.2);
+  const Eigen::Matrix3d snapped = snapStretchAxes(S, {Eigen::Matrix3d::Identity()}, 0.06, 15);
+  EXPECT_TRUE(snapped.isApprox(stretchAlong(Vec3::UnitY(), 1.2), 1e-9)) << snapped;
+  // 25 degrees off is a stretch of its own: kept.
+  const Eigen::Matrix3d far = stretchAlong(turnedAbout(Vec3::UnitX(), 25) * Vec3::UnitY(), 1.2);
+  EXPECT_TRUE(snapStretchAxes(far, {Eigen::Matrix3d::Identity()}, 0.06, 15).isApprox(far, 1e-9));
+  // Within the dead zone nothing is a stretch: kept as it is.
+  const Eigen::Matrix3d small = stretchAlong(tilted, 1.04);
+  EXPECT_TRUE(snapStretchAxes(small, {Eigen::Matrix3d::Identity()}, 0.06, 15).isApprox(small, 1e-9));
+}
+
+TEST(SnapStretchAxes, TheFirstFrameWithAnAxisInReachWinsAndTwoAxesStayOrthogonal) {
+  // The face turned 35 degrees in its file: a stretch 5 degrees off the
+  // face's depth axis goes to the face's axis, and one 10 degrees off the
+  // file's x to the file's, though a frame turned 12 degrees has one 2 off.
+  const Eigen::Matrix3d file = Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d face = turnedAbout(Vec3::UnitY(), 35);
+  const Vec3 nearFaceZ = turnedAbout(Vec3::UnitX(), 5) * face.col(2);
+  EXPECT_TRUE(snapStretchAxes(stretchAlong(nearFaceZ, 1.2), {file, face}, 0.06, 15)
+                  .isApprox(stretchAlong(face.col(2), 1.2), 1e-9));
+  const Eigen::Matrix3d close = turnedAbout(Vec3::UnitY(), 12);
+  const Vec3 nearFileX = turnedAbout(Vec3::UnitY(), 10) * Vec3::UnitX();
+  EXPECT_TRUE(snapStretchAxes(stretchAlong(nearFileX, 1.2), {file, close}, 0.06, 15)
+                  .isApprox(stretchAlong(Vec3::UnitX(), 1.2), 1e-9));
+  // Narrower and longer at once, both tilted: both snap, still orthogonal.
+  const Eigen::Matrix3d R = turnedAbout(Vec3(1, 1, 0), 8);
+  const Eigen::Matrix3d S = R * Eigen::Vector3d(0.9, 1.2, 1.0).asDiagonal() * R.transpose();
+  EXPECT_TRUE(snapStretchAxes(S, {file}, 0.06, 15).isApprox(Eigen::Vector3d(0.9, 1.2, 1.0).asDiagonal().toDenseMatrix(), 1e-9));
+}
+
 // Mean distance from each target vertex's base point to the true one.
 double correspondenceError(const SlitPair& p, const Correspondence& c) {
   double sum = 0;

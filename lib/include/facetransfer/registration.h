@@ -129,6 +129,14 @@ struct RegistrationParams {
   /// 0.030/0.042/0.032 -> 0.029/0.042/0.031 and the worst noise rise 0.010
   /// -> 0.008 (share 1: remesh 0.032 and rise 0.007 on the four worst draws).
   double fitRotationShare = 0.5;
+  /// The motion's stretch axes snap to the target file's axes, or else the
+  /// face's (from the base's landmarks), within this angle (snapStretchAxes).
+  /// ICT cases stretched 1.2x along the file's axes, pooled E_rel
+  /// (remesh/dense/moved): 0.056/0.056/0.051 -> 0.052/0.044/0.038; a head
+  /// turned 35 degrees, then stretched 0.054/0.062/0.054 -> 0.048/0.042/0.039;
+  /// deeper, then turned (the face's axes) 0.034/0.052/0.039 ->
+  /// 0.033/0.054/0.039. 0: off.
+  double stretchSnapDeg = 15;
   /// Closest points whose normals differ by more than this are ignored.
   double maxNormalAngleDeg = 60;
   /// In the non-rigid stage a base vertex's goal is a target vertex: the
@@ -197,6 +205,16 @@ enum class MotionScale {
 /// exceeds identity variation (more than `fullAt`) is carried over whole, with
 /// a linear ramp from `deadZone`. Rotation is always kept.
 Eigen::Matrix3d shapeAwareMotion(const Eigen::Matrix3d& M, double deadZone = 0.06, double fullAt = 0.12);
+
+/// The symmetric stretch S with its clear axes (those more than `minStretch`
+/// from its middle value) turned onto the nearest axis of the first of
+/// `frames` (rotations, axes as columns) that has one within `maxAngleDeg`;
+/// the lengths along the axes are kept. A fitted stretch carries the
+/// identities' differences as well, which tilt its axes (a 1.2x stretch read
+/// with a shear of 0.04 is ~11 degrees off), while real stretches lie along
+/// the target file's axes (a DCC's non-uniform scale) or the face's own.
+Eigen::Matrix3d snapStretchAxes(const Eigen::Matrix3d& S, const std::vector<Eigen::Matrix3d>& frames,
+                                double minStretch, double maxAngleDeg);
 
 Registration registerBaseToTarget(const RegistrationInput& base, const RegistrationInput& target,
                                   const RegistrationParams& params = {},

@@ -121,6 +121,9 @@ private:
   /// target's, turned by `share` of the rest of the way onto the fitted
   /// base's (common frame).
   Eigen::Matrix3d keyPointTurn(const Eigen::Matrix3d& stretch, double share) const;
+  /// The base face's axes in the common frame, as columns: eye to eye (its
+  /// right to its left), chin to forehead, out of the face.
+  Eigen::Matrix3d faceAxes() const;
   void applySmoothing(const Triangulation& tt);
   /// Registration's eyelid step (eyelid_closure.cpp): scales eyelidFactor_
   /// so that the base's blink closes the target's eyes as far as the base's.
