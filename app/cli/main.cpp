@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <functional>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -119,8 +120,10 @@ struct LoadedPair {
 };
 
 // `posesRequired` is false when the animation brings its own vertex keys:
-// the base is then a neutral mesh alone.
-LoadedPair loadPair(const PairArgs& a, InputGuard& guard, bool posesRequired = true) {
+// the base is then a neutral mesh alone. `checkBase` runs once the base is
+// read, so that a wrong pose name fails before the target and the setup.
+LoadedPair loadPair(const PairArgs& a, InputGuard& guard, bool posesRequired = true,
+                    const std::function<void(const BaseModel&)>& checkBase = {}) {
   for (const auto* p : {&a.base, &a.baseShapes, &a.baseLandmarks, &a.target, &a.targetLandmarks}) guard.add(*p);
   auto progress = stderrProgress();
   LoadedPair lp;
@@ -129,6 +132,7 @@ LoadedPair loadPair(const PairArgs& a, InputGuard& guard, bool posesRequired = t
     lp.base.neutral = readMesh(a.base);
   else
     lp.base = loadBase(a.base, a.baseShapes, progress);
+  if (checkBase) checkBase(lp.base);
   progress("load target", 0);
   lp.target = readMesh(a.target);
   const Landmarks bl = readLandmarks(a.baseLandmarks, lp.base.neutral);
@@ -309,21 +313,22 @@ int runTransfer(const PairArgs& a, const std::string& posesArg, const std::strin
   if (outDir.empty() && glb.empty()) throw InputError("", "give --out-dir and/or --glb: nowhere to write");
   InputGuard guard;
   const auto t0 = std::chrono::steady_clock::now();
-  LoadedPair lp = loadPair(a, guard);
   std::vector<int> chosen;
-  if (posesArg == "all") {
-    for (size_t i = 0; i < lp.base.poses.size(); ++i) chosen.push_back(static_cast<int>(i));
-  } else {
+  LoadedPair lp = loadPair(a, guard, true, [&](const BaseModel& base) {
+    if (posesArg == "all") {
+      for (size_t i = 0; i < base.poses.size(); ++i) chosen.push_back(static_cast<int>(i));
+      return;
+    }
     for (const auto& name : splitList(posesArg)) {
-      const int i = lp.base.poseIndex(name);
+      const int i = base.poseIndex(name);
       if (i < 0) {
         std::string avail;
-        for (size_t k = 0; k < lp.base.poses.size() && k < 60; ++k) avail += (k ? ", " : "") + lp.base.poses[k].name;
+        for (size_t k = 0; k < base.poses.size() && k < 60; ++k) avail += (k ? ", " : "") + base.poses[k].name;
         throw InputError(a.base, "has no pose '" + name + "' (it has: " + avail + ")");
       }
       chosen.push_back(i);
     }
-  }
+  });
   auto progress = stderrProgress();
   std::vector<std::string> names;
   std::vector<Points> disps;

@@ -55,6 +55,10 @@ check non-utf8-pose 0 "" -- "$ft" -q transfer --base "$demo/base/neutral.obj" --
   --base-landmarks "$demo/base/landmarks.json" "${T[@]}" --glb "$tmp/odd.glb"
 check non-utf8-pose-info 0 "morph_targets: 1" -- "$ft" info "$tmp/odd.glb"
 check unknown-pose 1 "has no pose 'smirk'" -- "$ft" transfer "${B[@]}" "${T[@]}" --poses smirk --out-dir "$tmp/p"
+# The pose names are checked once the base is read, before the target and
+# the setup: with a broken target too, the pose is what gets reported.
+check unknown-pose-first 1 "has no pose 'smirk'" -- "$ft" transfer "${B[@]}" --target "$tmp/bad.obj" \
+  --target-landmarks "$demo/target/landmarks.json" --poses smirk --out-dir "$tmp/p"
 check transfer 0 "" -- "$ft" -q transfer "${B[@]}" "${T[@]}" --poses jawOpen,eyeBlink_L --out-dir "$tmp/p"
 n=$(grep -c '^v ' "$tmp/p/jawOpen.obj"); want=$(grep -c '^v ' "$demo/target/neutral.obj")
 if [ "$n" = "$want" ]; then echo "ok   vertex-count"; passes=$((passes+1)); else echo "FAIL vertex-count $n != $want"; fails=$((fails+1)); fi
