@@ -151,20 +151,12 @@ std::array<OpeningRims, 3> rimsOf(const Points& x, const std::vector<std::array<
   return out;
 }
 
-}  // namespace
-
-std::array<OpeningRims, 3> openingRims(const Points& x, const std::vector<std::array<int, 3>>& tris,
-                                       const std::vector<int>& representative, const std::vector<int>& keyPoints) {
-  return rimsOf(x, welded(tris, representative), keyPoints);
-}
-
-std::vector<signed char> openingSides(const Points& x, const std::vector<std::array<int, 3>>& tris,
-                                      const std::vector<int>& representative, const std::vector<int>& keyPoints,
-                                      double reach) {
+// The sides on the welded triangles `wt`, from the openings' rims.
+std::vector<signed char> sidesOf(const Points& x, const std::vector<std::array<int, 3>>& wt,
+                                 const std::vector<int>& representative, const std::array<OpeningRims, 3>& rim,
+                                 double reach) {
   const size_t n = x.size();
   std::vector<signed char> side(n, NoSide);
-  const std::vector<std::array<int, 3>> wt = welded(tris, representative);
-  const std::array<OpeningRims, 3> rim = rimsOf(x, wt, keyPoints);
   const signed char sideOf[3][2] = {{UpperLipSide, LowerLipSide},
                                     {UpperRightLidSide, LowerRightLidSide},
                                     {UpperLeftLidSide, LowerLeftLidSide}};
@@ -185,6 +177,26 @@ std::vector<signed char> openingSides(const Points& x, const std::vector<std::ar
   // Copies at seams are the same point of the surface.
   for (size_t v = 0; v < n; ++v) side[v] = side[static_cast<size_t>(representative[v])];
   return side;
+}
+
+}  // namespace
+
+std::array<OpeningRims, 3> openingRims(const Points& x, const std::vector<std::array<int, 3>>& tris,
+                                       const std::vector<int>& representative, const std::vector<int>& keyPoints) {
+  return rimsOf(x, welded(tris, representative), keyPoints);
+}
+
+std::vector<signed char> openingSides(const Points& x, const std::vector<std::array<int, 3>>& tris,
+                                      const std::vector<int>& representative, const std::array<OpeningRims, 3>& rims,
+                                      double reach) {
+  return sidesOf(x, welded(tris, representative), representative, rims, reach);
+}
+
+std::vector<signed char> openingSides(const Points& x, const std::vector<std::array<int, 3>>& tris,
+                                      const std::vector<int>& representative, const std::vector<int>& keyPoints,
+                                      double reach) {
+  const std::vector<std::array<int, 3>> wt = welded(tris, representative);
+  return sidesOf(x, wt, representative, rimsOf(x, wt, keyPoints), reach);
 }
 
 }  // namespace ft

@@ -41,25 +41,27 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   const PieceSplit targetPieces = targetSplit.get();
   const std::vector<std::array<int, 3>> baseFace = faceTriangles(basePieces, bt.tris);
   const std::vector<std::array<int, 3>> targetFace = faceTriangles(targetPieces, tt.tris);
+  // The openings' rims, once per face: the sides and the eyelid step
+  // (closeEyelids, which measures each eye across its lids) both use them.
+  const auto baseRims = openingRims(baseCommon_, baseFace, basePieces.representative, baseKeyPoints_);
+  const auto targetRims = openingRims(targetCommon_, targetFace, targetPieces.representative, targetKeyPoints_);
   // Seam sides within 2% of the face length of the openings (3 mm on ICT):
   // the lips and lids are close there, and only there.
   auto sides = [&](const Points& x, const std::vector<std::array<int, 3>>& face, const PieceSplit& pieces,
-                   const std::vector<int>& keys) {
+                   const std::array<OpeningRims, 3>& rims, const std::vector<int>& keys) {
     const double reach = 0.02 * faceLength(x, keys);
-    return openingSides(x, face, pieces.representative, keys, reach);
+    return openingSides(x, face, pieces.representative, rims, reach);
   };
-  // The eyelid step (closeEyelids) measures each eye across its lids.
-  baseLids_ = lidsAcross(baseCommon_, openingRims(baseCommon_, baseFace, basePieces.representative, baseKeyPoints_));
-  targetLids_ =
-      lidsAcross(targetCommon_, openingRims(targetCommon_, targetFace, targetPieces.representative, targetKeyPoints_));
+  baseLids_ = lidsAcross(baseCommon_, baseRims);
+  targetLids_ = lidsAcross(targetCommon_, targetRims);
   RegistrationInput b, t;
   b.positions = &baseCommon_;
   b.tris = &baseFace;
-  b.sides = sides(baseCommon_, baseFace, basePieces, baseKeyPoints_);
+  b.sides = sides(baseCommon_, baseFace, basePieces, baseRims, baseKeyPoints_);
   b.keyPoints = baseKeyPoints_;
   t.positions = &targetCommon_;
   t.tris = &targetFace;
-  t.sides = sides(targetCommon_, targetFace, targetPieces, targetKeyPoints_);
+  t.sides = sides(targetCommon_, targetFace, targetPieces, targetRims, targetKeyPoints_);
   t.keyPoints = targetKeyPoints_;
   // The fit area, by the geodesic distance to the nearest landmark that the
   // regions already hold.

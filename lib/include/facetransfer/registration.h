@@ -60,6 +60,12 @@ struct LidMiddle {
   size_t fewest = 0;      ///< the vertices of the rim with fewer; 0: no opening
 };
 
+/// openingSides from rims already found (openingRims), which the eyelid
+/// step needs as well.
+std::vector<signed char> openingSides(const Points& positions, const std::vector<std::array<int, 3>>& tris,
+                                      const std::vector<int>& representative, const std::array<OpeningRims, 3>& rims,
+                                      double reach);
+
 /// Per eye (right, left): its opening's middle.
 std::array<LidMiddle, 2> lidsAcross(const Points& positions, const std::array<OpeningRims, 3>& rims);
 

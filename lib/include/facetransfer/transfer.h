@@ -140,9 +140,10 @@ private:
   Regions baseRegions_, targetRegions_;
   Correspondence correspondence_;
   std::vector<double> eyelidFactor_;
-  /// Registration only: per eye (right, left), its opening's middle.
   /// Registration only: the stretch the motion takes over (common frame).
   Eigen::Matrix3d motionStretch_ = Eigen::Matrix3d::Identity();
+  /// Registration only: per eye (right, left), its opening's middle, and
+  /// the scale the eyelid step gave its lids' motion.
   std::array<LidMiddle, 2> baseLids_{}, targetLids_{};
   std::array<double, 2> lidScales_{{1.0, 1.0}};
   Eigen::SparseMatrix<double, Eigen::RowMajor> map_;
