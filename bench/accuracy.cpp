@@ -8,7 +8,7 @@
 // Prints one row per case, variant and method. Not part of ctest.
 //
 //   build/bin/facetransfer_accuracy [--shared DIR] [--methods registration,vertex,cluster]
-//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR]
+//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR]
 //                                   [--noise-only k,..]  (key points the noise moves: 0-13 landmarks, 14 forehead, 15 chin)
 //                                   [--stiffness-start A] [--stiffness-end A] [--steps N]
 //                                   [--iterations N] [--landmark-weight W] [--motion-scale similarity|affine|auto]
@@ -187,6 +187,68 @@ Case coarse(const Case& in, bool uniform, bool snapped = false) {
   return c;
 }
 
+// The target with its eye openings ("closed-eyes"), its mouth
+// ("closed-mouth") or both ("closed") closed over, as many game and scan
+// heads come: each opening's boundary loop is fanned to a new vertex at its
+// centre. The new vertices have no truth (they stay put) and are not scored.
+Case closed(const Case& in, bool eyes, bool mouth) {
+  Case c = in;
+  c.name += eyes && mouth ? "+closed" : eyes ? "+closed-eyes" : "+closed-mouth";
+  Mesh& m = c.target;
+  // Directed boundary edges: a polygon's edge whose reverse no polygon has.
+  std::map<std::pair<int, int>, int> count;
+  for (size_t p = 0; p < m.polygonCount(); ++p)
+    for (int k = m.polyStart[p]; k < m.polyStart[p + 1]; ++k) {
+      const int a = m.polyVerts[static_cast<size_t>(k)];
+      const int b = m.polyVerts[static_cast<size_t>(k + 1 < m.polyStart[p + 1] ? k + 1 : m.polyStart[p])];
+      ++count[{a, b}];
+    }
+  std::vector<std::pair<int, int>> boundary;
+  for (const auto& [e, n] : count)
+    if (!count.count({e.second, e.first})) boundary.push_back(e);
+  // Loops by union of the boundary edges' ends.
+  std::vector<int> root(m.vertexCount());
+  for (size_t v = 0; v < root.size(); ++v) root[v] = static_cast<int>(v);
+  auto find = [&](int v) {
+    while (root[static_cast<size_t>(v)] != v) v = root[static_cast<size_t>(v)] = root[static_cast<size_t>(root[static_cast<size_t>(v)])];
+    return v;
+  };
+  for (const auto& [a, b] : boundary) root[static_cast<size_t>(find(a))] = find(b);
+  const auto at = [&](int k) { return m.positions[static_cast<size_t>(in.lms.vertex[static_cast<size_t>(k)])]; };
+  const double faceLength = (m.positions[static_cast<size_t>(in.lms.forehead)] - m.positions[static_cast<size_t>(in.lms.chin)]).norm();
+  std::vector<std::array<int, 2>> openings;
+  if (mouth) openings.push_back({lm::UpperLip, lm::LowerLip});
+  if (eyes) openings.push_back({lm::UpperRightEyelid, lm::LowerRightEyelid}), openings.push_back({lm::UpperLeftEyelid, lm::LowerLeftEyelid});
+  for (const auto& o : openings) {
+    const Vec3 mid = 0.5 * (at(o[0]) + at(o[1]));
+    int best = -1;
+    double bestD = 0.12 * faceLength;
+    for (const auto& [a, b] : boundary) {
+      const double d = (m.positions[static_cast<size_t>(a)] - mid).norm();
+      if (d < bestD) bestD = d, best = find(a);
+    }
+    if (best < 0) throw std::runtime_error(c.name + ": no opening near landmarks " + std::to_string(o[0]));
+    Vec3 centre = Vec3::Zero();
+    std::vector<std::pair<int, int>> loop;
+    for (const auto& e : boundary)
+      if (find(e.first) == best) loop.push_back(e), centre += m.positions[static_cast<size_t>(e.first)];
+    centre /= static_cast<double>(loop.size());
+    const int mid_v = static_cast<int>(m.positions.size());
+    m.positions.push_back(centre);
+    c.mask.push_back(0);
+    for (auto& [name, t] : c.truth) t.push_back(centre);
+    for (const auto& [a, b] : loop) {
+      for (int v : {b, a, mid_v}) {
+        m.polyVerts.push_back(v);
+        if (!m.polyUV.empty()) m.polyUV.push_back(-1);
+        if (!m.polyNormal.empty()) m.polyNormal.push_back(-1);
+      }
+      m.polyStart.push_back(static_cast<int>(m.polyVerts.size()));
+    }
+  }
+  return c;
+}
+
 // The target refined by the butterfly scheme, as a production head that was
 // subdivided once: a smooth surface through the original vertices, which
 // alone are scored (the new ones have no truth; they do not move in it).
@@ -310,7 +372,7 @@ int main(int argc, char** argv) {
     else if (a == "--motion-scale")
       gTuning.motionScale = v == "similarity" ? MotionScale::Similarity : v == "affine" ? MotionScale::Affine : MotionScale::Auto;
     else {
-      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S]\n", argv[0]);
       return 2;
     }
   }
@@ -346,6 +408,9 @@ int main(int argc, char** argv) {
           else if (step == "smooth") v = smooth(v);
           else if (step == "zup") v = zUp(v);
           else if (step == "turned") v = turned(v);
+          else if (step == "closed") v = closed(v, true, true);
+          else if (step == "closed-eyes") v = closed(v, true, false);
+          else if (step == "closed-mouth") v = closed(v, false, true);
           else if (step == "coarse") v = coarse(v, false);
           else if (step == "coarse-even") v = coarse(v, true);
           else if (step == "coarse-snap") v = coarse(v, false, true);
