@@ -199,4 +199,14 @@ std::vector<signed char> openingSides(const Points& x, const std::vector<std::ar
   return sidesOf(x, wt, representative, rimsOf(x, wt, keyPoints), reach);
 }
 
+void dropOneSidedSeams(std::vector<signed char>& a, std::vector<signed char>& b) {
+  auto has = [](const std::vector<signed char>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); };
+  for (int upper : {UpperLipSide, UpperRightLidSide, UpperLeftLidSide}) {
+    if (has(a, upper) == has(b, upper)) continue;
+    for (auto* sides : {&a, &b})
+      for (auto& x : *sides)
+        if (x == upper || x == upper + 1) x = NoSide;
+  }
+}
+
 }  // namespace ft

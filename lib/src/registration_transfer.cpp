@@ -14,8 +14,8 @@
 #include <future>
 
 namespace ft {
-
 namespace {
+
 // Key points are the 14 landmarks, then the forehead and chin scale points.
 constexpr size_t kForehead = 14, kChin = 15;
 
@@ -63,6 +63,7 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   t.tris = &targetFace;
   t.sides = sides(targetCommon_, targetFace, targetPieces, targetRims, targetKeyPoints_);
   t.keyPoints = targetKeyPoints_;
+  dropOneSidedSeams(b.sides, t.sides);
   // The fit area, by the geodesic distance to the nearest landmark that the
   // regions already hold.
   auto fitArea = [&](const Points& x, const Regions& regions, const std::vector<int>& keys) {

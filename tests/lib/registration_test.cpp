@@ -124,6 +124,29 @@ TEST(OpeningSides, MovingTheLandmarksChangesNothing) {
     }
 }
 
+
+TEST(OpeningSides, AnOpeningOnlyOneFaceHasIsNoSeamOnEither) {
+  Landmarks l;
+  const Mesh m = test::slitFace(30, 36, &l);
+  const Triangulation t = triangulate(m);
+  const auto open = openingSides(m.positions, t.tris, identity(m.vertexCount()), keyPoints(l), 0.05);
+  ASSERT_GT(std::count(open.begin(), open.end(), UpperLipSide), 0);
+  // Both faces have a right eye (set by hand); only the first has the mouth.
+  std::vector<signed char> a = open, b(50, NoSide);
+  a[0] = b[0] = UpperRightLidSide;
+  a[1] = b[1] = LowerRightLidSide;
+  dropOneSidedSeams(a, b);
+  for (size_t v = 2; v < a.size(); ++v) EXPECT_EQ(a[v], NoSide) << v;
+  EXPECT_EQ(a[0], UpperRightLidSide);
+  EXPECT_EQ(a[1], LowerRightLidSide);
+  EXPECT_EQ(b[0], UpperRightLidSide);
+  EXPECT_EQ(b[1], LowerRightLidSide);
+  // Openings both faces have stay as they are.
+  std::vector<signed char> c = open, d = open;
+  dropOneSidedSeams(c, d);
+  EXPECT_EQ(c, open);
+  EXPECT_EQ(d, open);
+}
 TEST(ShapeAwareMotion, SameSizeFacesKeepTheBaseMotionInTheirUnits) {
   // 10x (cm -> mm), rotated, and 3% wider / 2% shorter than the base: an
   // identity difference, not a stretch, so the motion is just rotated and x10.

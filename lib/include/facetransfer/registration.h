@@ -66,6 +66,15 @@ std::vector<signed char> openingSides(const Points& positions, const std::vector
                                       const std::vector<int>& representative, const std::array<OpeningRims, 3>& rims,
                                       double reach);
 
+/// An opening only one face has (the other's closed over by triangles) is
+/// no seam to keep: its sides become NoSide on both faces. Kept on one, they
+/// barred that face's lid vertices from the other's vertices as fit goals
+/// (a goal must lie on the same side), which left the lids held by closest
+/// surface points alone. ICT cases with their eyes closed over (the bench's
+/// closed-eyes), eyeBlink_L / _R on dev_moved 0.159 / 0.173 -> 0.157 /
+/// 0.166; faces that both have every opening are unchanged.
+void dropOneSidedSeams(std::vector<signed char>& a, std::vector<signed char>& b);
+
 /// Per eye (right, left): its opening's middle.
 std::array<LidMiddle, 2> lidsAcross(const Points& positions, const std::array<OpeningRims, 3>& rims);
 
