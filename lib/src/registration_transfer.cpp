@@ -76,17 +76,12 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   };
   b.fit = fitArea(baseCommon_, baseRegions_, baseKeyPoints_);
   t.fit = fitArea(targetCommon_, targetRegions_, targetKeyPoints_);
-  // An eye whose opening both faces have lets its rims carry the lids, and
-  // its lid landmarks weigh less (lidLandmarkShare); without the opening on
-  // both, the landmarks are all that places the lids.
+  // The lid landmarks weigh less (lidLandmarkShare): where both faces have
+  // the eye's opening its rims carry the lids, and where one is closed over
+  // a lid landmark a few mm off still drags the lid more than it places it.
   b.keyPointShares.assign(baseKeyPoints_.size(), 1.0);
-  auto hasSide = [](const std::vector<signed char>& v, SeamSide x) { return std::find(v.begin(), v.end(), x) != v.end(); };
-  const struct { SeamSide side; int upper, lower; } eyes[] = {
-      {UpperRightLidSide, lm::UpperRightEyelid, lm::LowerRightEyelid},
-      {UpperLeftLidSide, lm::UpperLeftEyelid, lm::LowerLeftEyelid}};
-  for (const auto& e : eyes)
-    if (hasSide(b.sides, e.side) && hasSide(t.sides, e.side))
-      for (int l : {e.upper, e.lower}) b.keyPointShares[static_cast<size_t>(l)] = settings_.registration.lidLandmarkShare;
+  for (int l : {lm::UpperRightEyelid, lm::LowerRightEyelid, lm::UpperLeftEyelid, lm::LowerLeftEyelid})
+    b.keyPointShares[static_cast<size_t>(l)] = settings_.registration.lidLandmarkShare;
   const ProgressFn inner = [&](const std::string& stage, double f) {
     report(pf, stage, 0.2 + 0.8 * f);
     return true;

@@ -108,7 +108,11 @@ struct RegistrationParams {
   /// so a lid landmark adds little where it is right and drags the lid where
   /// it is a few mm off: at 0.5 the worst eyeBlink over ten draws of 3 mm
   /// landmark noise fell from 0.150 to 0.141 (ICT cases), at 1.0 the plain
-  /// cases' blinks are 0.004 to 0.006 better on dev_remesh_id.
+  /// cases' blinks are 0.004 to 0.006 better on dev_remesh_id. With the
+  /// eyes closed over (no rims) it holds too: the bench's closed-eyes
+  /// eyeBlink_L / _R at 1.0 were 0.127 / 0.115, 0.125 / 0.118 and 0.157 /
+  /// 0.166 (remesh / dense / moved), at 0.5 0.118 / 0.109, 0.124 / 0.118 and
+  /// 0.156 / 0.161.
   double lidLandmarkShare = 0.5;
   /// Weight of a base boundary vertex pulled onto the target's boundary.
   double boundaryWeight = 5;
