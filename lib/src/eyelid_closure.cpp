@@ -143,6 +143,13 @@ void TransferSetup::closeEyelids(const std::vector<Pose>& poses, const Points& b
     const Points moved = transferDisplacement(poses[static_cast<size_t>(blink)].displacement);
     const double closes = closing(targetPositions, moved, ut, lt);
     const double wanted = share * targetGap;
+    // Lid landmarks are a weak measure of a closed-over eye: each 3 mm off
+    // reads its gap 0.6 to 1.4 times the truth. Such an eye is only
+    // narrowed, so that a blink does not push one lid through the other;
+    // one that reads wider keeps the base's lid motion. Widened in full, a
+    // closed-over dev_moved with 3 mm landmark noise blinked at E_rel 0.49
+    // (its left eye read 1.39 of the base's and was scaled by 1.45).
+    if (!rims && wanted > closes) continue;
     if (!(closes > 0.25 * wanted)) {
       warnings_.push_back("the " + std::string(eyeName[e]) + " eye: " + poses[static_cast<size_t>(blink)].name +
                           " barely closes it on the target, so its lids were left as transferred (check the lid "

@@ -10,6 +10,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <stdexcept>
 
 using namespace ft;
 
@@ -50,6 +52,41 @@ Mesh narrowRightEye(double factor) {
   return m;
 }
 
+
+// The mesh with the boundary loop nearest the right eye's lid landmarks
+// closed over: each of its edges fanned to a new vertex at its centre, as a
+// scanned head's eye is closed.
+Mesh closeRightEye(Mesh m) {
+  const Landmarks& l = demoLandmarks();
+  const Vec3 mid = 0.5 * (m.positions[static_cast<size_t>(l.vertex[lm::UpperRightEyelid])] +
+                          m.positions[static_cast<size_t>(l.vertex[lm::LowerRightEyelid])]);
+  std::map<std::pair<int, int>, int> edges;
+  for (size_t p = 0; p < m.polygonCount(); ++p)
+    for (int k = m.polyStart[p]; k < m.polyStart[p + 1]; ++k) {
+      const int next = k + 1 < m.polyStart[p + 1] ? k + 1 : m.polyStart[p];
+      ++edges[{m.polyVerts[static_cast<size_t>(k)], m.polyVerts[static_cast<size_t>(next)]}];
+    }
+  // The boundary edges (no reverse) within 2.5 cm of the lids' middle: the
+  // demo's eye opening is 3 cm wide, its other openings farther.
+  std::vector<std::pair<int, int>> rim;
+  Vec3 centre = Vec3::Zero();
+  for (const auto& [e, n] : edges)
+    if (!edges.count({e.second, e.first}) && (m.positions[static_cast<size_t>(e.first)] - mid).norm() < 2.5)
+      rim.push_back(e), centre += m.positions[static_cast<size_t>(e.first)];
+  if (rim.size() < 6) throw std::runtime_error("the demo's right eye has no opening to close");
+  const int c = static_cast<int>(m.positions.size());
+  m.positions.push_back(centre / static_cast<double>(rim.size()));
+  for (const auto& [a, b] : rim) {
+    for (int v : {b, a, c}) {
+      m.polyVerts.push_back(v);
+      if (!m.polyUV.empty()) m.polyUV.push_back(-1);
+      if (!m.polyNormal.empty()) m.polyNormal.push_back(-1);
+    }
+    m.polyStart.push_back(static_cast<int>(m.polyVerts.size()));
+  }
+  return m;
+}
+
 }  // namespace
 
 TEST(EyelidClosure, ANarrowerEyeClosesAsFarAsTheBasesAndTheOtherIsLeftAlone) {
@@ -75,6 +112,21 @@ TEST(EyelidClosure, ANarrowerEyeClosesAsFarAsTheBasesAndTheOtherIsLeftAlone) {
   EXPECT_GT(closedShare(target.positions, plain.transferDisplacement(blink), up, lo), 1.3);
   const TransferSetup noPoses(b.neutral, l, target, l, Settings{});
   EXPECT_EQ(noPoses.lidScales()[0], 1.0);
+}
+
+// On a closed-over eye the lid landmarks measure the gap, and misplaced ones
+// misread it: the step only narrows such an eye, so that the lids do not
+// cross, and leaves one that reads wider with the base's motion.
+TEST(EyelidClosure, AClosedOverEyeIsNarrowedButNeverWidened) {
+  const BaseModel& b = demoBase();
+  const Landmarks& l = demoLandmarks();
+  const Mesh narrow = closeRightEye(narrowRightEye(0.55));
+  const TransferSetup narrowed(b, l, narrow, l, Settings{});
+  EXPECT_LT(narrowed.lidScales()[0], 0.8) << "a narrower closed-over eye is still narrowed";
+  const Mesh wide = closeRightEye(narrowRightEye(1.6));
+  const TransferSetup widened(b, l, wide, l, Settings{});
+  EXPECT_EQ(widened.lidScales()[0], 1.0) << "a closed-over eye that reads wider keeps the base's lid motion";
+  EXPECT_EQ(widened.lidScales()[1], 1.0);
 }
 
 TEST(EyelidClosure, AnEyeLikeTheBasesKeepsTheBasesLidMotion) {
