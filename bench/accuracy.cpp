@@ -194,57 +194,19 @@ Case coarse(const Case& in, bool uniform, bool snapped = false) {
 Case closed(const Case& in, bool eyes, bool mouth) {
   Case c = in;
   c.name += eyes && mouth ? "+closed" : eyes ? "+closed-eyes" : "+closed-mouth";
-  Mesh& m = c.target;
-  // Directed boundary edges: a polygon's edge whose reverse no polygon has.
-  std::map<std::pair<int, int>, int> count;
-  for (size_t p = 0; p < m.polygonCount(); ++p)
-    for (int k = m.polyStart[p]; k < m.polyStart[p + 1]; ++k) {
-      const int a = m.polyVerts[static_cast<size_t>(k)];
-      const int b = m.polyVerts[static_cast<size_t>(k + 1 < m.polyStart[p + 1] ? k + 1 : m.polyStart[p])];
-      ++count[{a, b}];
-    }
-  std::vector<std::pair<int, int>> boundary;
-  for (const auto& [e, n] : count)
-    if (!count.count({e.second, e.first})) boundary.push_back(e);
-  // Loops by union of the boundary edges' ends.
-  std::vector<int> root(m.vertexCount());
-  for (size_t v = 0; v < root.size(); ++v) root[v] = static_cast<int>(v);
-  auto find = [&](int v) {
-    while (root[static_cast<size_t>(v)] != v) v = root[static_cast<size_t>(v)] = root[static_cast<size_t>(root[static_cast<size_t>(v)])];
-    return v;
-  };
-  for (const auto& [a, b] : boundary) root[static_cast<size_t>(find(a))] = find(b);
-  const auto at = [&](int k) { return m.positions[static_cast<size_t>(in.lms.vertex[static_cast<size_t>(k)])]; };
-  const double faceLength = (m.positions[static_cast<size_t>(in.lms.forehead)] - m.positions[static_cast<size_t>(in.lms.chin)]).norm();
+  const auto at = [&](int k) { return in.target.positions[static_cast<size_t>(in.lms.vertex[static_cast<size_t>(k)])]; };
+  const double faceLength =
+      (in.target.positions[static_cast<size_t>(in.lms.forehead)] - in.target.positions[static_cast<size_t>(in.lms.chin)]).norm();
   std::vector<std::array<int, 2>> openings;
   if (mouth) openings.push_back({lm::UpperLip, lm::LowerLip});
   if (eyes) openings.push_back({lm::UpperRightEyelid, lm::LowerRightEyelid}), openings.push_back({lm::UpperLeftEyelid, lm::LowerLeftEyelid});
   for (const auto& o : openings) {
-    const Vec3 mid = 0.5 * (at(o[0]) + at(o[1]));
-    int best = -1;
-    double bestD = 0.12 * faceLength;
-    for (const auto& [a, b] : boundary) {
-      const double d = (m.positions[static_cast<size_t>(a)] - mid).norm();
-      if (d < bestD) bestD = d, best = find(a);
-    }
-    if (best < 0) throw std::runtime_error(c.name + ": no opening near landmarks " + std::to_string(o[0]));
-    Vec3 centre = Vec3::Zero();
-    std::vector<std::pair<int, int>> loop;
-    for (const auto& e : boundary)
-      if (find(e.first) == best) loop.push_back(e), centre += m.positions[static_cast<size_t>(e.first)];
-    centre /= static_cast<double>(loop.size());
-    const int mid_v = static_cast<int>(m.positions.size());
-    m.positions.push_back(centre);
+    // Within 12% of the face length, as the registration finds the openings.
+    if (!bench::closeOpening(c.target, 0.5 * (at(o[0]) + at(o[1])), 0.12 * faceLength))
+      throw std::runtime_error(c.name + ": no opening near landmarks " + std::to_string(o[0]) + " and " + std::to_string(o[1]));
+    const Vec3 centre = c.target.positions.back();
     c.mask.push_back(0);
     for (auto& [name, t] : c.truth) t.push_back(centre);
-    for (const auto& [a, b] : loop) {
-      for (int v : {b, a, mid_v}) {
-        m.polyVerts.push_back(v);
-        if (!m.polyUV.empty()) m.polyUV.push_back(-1);
-        if (!m.polyNormal.empty()) m.polyNormal.push_back(-1);
-      }
-      m.polyStart.push_back(static_cast<int>(m.polyVerts.size()));
-    }
   }
   return c;
 }

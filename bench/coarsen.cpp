@@ -9,6 +9,7 @@
 #include <OpenMesh/Tools/Subdivider/Uniform/ModifiedButterFlyT.hh>
 
 #include <algorithm>
+#include <map>
 
 namespace ft::bench {
 namespace {
@@ -147,6 +148,50 @@ Mesh butterflyRefine(const Mesh& m) {
     out.addPolygon(poly);
   }
   return out;
+}
+
+bool closeOpening(Mesh& m, const Vec3& near, double limit) {
+  // Directed boundary edges: a polygon's edge whose reverse no polygon has.
+  std::map<std::pair<int, int>, int> count;
+  for (size_t p = 0; p < m.polygonCount(); ++p)
+    for (int k = m.polyStart[p]; k < m.polyStart[p + 1]; ++k) {
+      const int next = k + 1 < m.polyStart[p + 1] ? k + 1 : m.polyStart[p];
+      ++count[{m.polyVerts[static_cast<size_t>(k)], m.polyVerts[static_cast<size_t>(next)]}];
+    }
+  std::vector<std::pair<int, int>> boundary;
+  for (const auto& [e, n] : count)
+    if (!count.count({e.second, e.first})) boundary.push_back(e);
+  // Loops by union of the boundary edges' ends.
+  std::vector<int> root(m.vertexCount());
+  for (size_t v = 0; v < root.size(); ++v) root[v] = static_cast<int>(v);
+  auto find = [&](int v) {
+    while (root[static_cast<size_t>(v)] != v) v = root[static_cast<size_t>(v)] = root[static_cast<size_t>(root[static_cast<size_t>(v)])];
+    return v;
+  };
+  for (const auto& [a, b] : boundary) root[static_cast<size_t>(find(a))] = find(b);
+  int best = -1;
+  double bestD = limit;
+  for (const auto& e : boundary) {
+    const double d = (m.positions[static_cast<size_t>(e.first)] - near).norm();
+    if (d < bestD) bestD = d, best = find(e.first);
+  }
+  if (best < 0) return false;
+  std::vector<std::pair<int, int>> loop;
+  Vec3 centre = Vec3::Zero();
+  for (const auto& e : boundary)
+    if (find(e.first) == best) loop.push_back(e), centre += m.positions[static_cast<size_t>(e.first)];
+  const int c = static_cast<int>(m.positions.size());
+  m.positions.push_back(centre / static_cast<double>(loop.size()));
+  // (b, a, centre) turns as the polygon that has a -> b does.
+  for (const auto& [a, b] : loop) {
+    for (int v : {b, a, c}) {
+      m.polyVerts.push_back(v);
+      if (!m.polyUV.empty()) m.polyUV.push_back(-1);
+      if (!m.polyNormal.empty()) m.polyNormal.push_back(-1);
+    }
+    m.polyStart.push_back(static_cast<int>(m.polyVerts.size()));
+  }
+  return true;
 }
 
 }  // namespace ft::bench

@@ -1,6 +1,6 @@
-// Mesh coarsening (and one smooth refinement) for the accuracy benchmark: a
-// target decimated to fewer vertices by halfedge collapses (OpenMesh's
-// quadric decimater). A collapse moves no vertex, it only removes one, so
+// Mesh coarsening (and a smooth refinement, and closing an opening) for the
+// accuracy benchmark and the tests: a target decimated to fewer vertices by
+// halfedge collapses (OpenMesh's quadric decimater). A collapse moves no vertex, it only removes one, so
 // every vertex that survives is an original vertex at its original position:
 // its truth, mask bit and landmark role carry over unchanged, and E_rel on
 // the coarse mesh is exact.
@@ -43,5 +43,11 @@ Coarse decimate(const Mesh& m, size_t vertices, const Landmarks& lms, bool unifo
 // interpolating subdivision, so the original vertices keep their indices and
 // positions and the new ones lie on a smooth surface through them.
 Mesh butterflyRefine(const Mesh& m);
+
+// The boundary loop with a vertex nearest `near` (within `limit`) closed
+// over, as a scanned head's eye or a game head's mouth is: each of its edges
+// fanned to one new vertex at the loop's centre, appended last. Returns
+// false, leaving the mesh as it was, when no loop comes that close.
+bool closeOpening(Mesh& m, const Vec3& near, double limit);
 
 }  // namespace ft::bench

@@ -4,13 +4,13 @@
 #include "facetransfer/base_model.h"
 #include "facetransfer/io.h"
 #include "facetransfer/transfer.h"
+#include "coarsen.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
-#include <map>
 #include <stdexcept>
 
 using namespace ft;
@@ -53,37 +53,12 @@ Mesh narrowRightEye(double factor) {
 }
 
 
-// The mesh with the boundary loop nearest the right eye's lid landmarks
-// closed over: each of its edges fanned to a new vertex at its centre, as a
-// scanned head's eye is closed.
+// The mesh with the right eye's opening closed over, as a scanned head's is.
 Mesh closeRightEye(Mesh m) {
   const Landmarks& l = demoLandmarks();
   const Vec3 mid = 0.5 * (m.positions[static_cast<size_t>(l.vertex[lm::UpperRightEyelid])] +
                           m.positions[static_cast<size_t>(l.vertex[lm::LowerRightEyelid])]);
-  std::map<std::pair<int, int>, int> edges;
-  for (size_t p = 0; p < m.polygonCount(); ++p)
-    for (int k = m.polyStart[p]; k < m.polyStart[p + 1]; ++k) {
-      const int next = k + 1 < m.polyStart[p + 1] ? k + 1 : m.polyStart[p];
-      ++edges[{m.polyVerts[static_cast<size_t>(k)], m.polyVerts[static_cast<size_t>(next)]}];
-    }
-  // The boundary edges (no reverse) within 2.5 cm of the lids' middle: the
-  // demo's eye opening is 3 cm wide, its other openings farther.
-  std::vector<std::pair<int, int>> rim;
-  Vec3 centre = Vec3::Zero();
-  for (const auto& [e, n] : edges)
-    if (!edges.count({e.second, e.first}) && (m.positions[static_cast<size_t>(e.first)] - mid).norm() < 2.5)
-      rim.push_back(e), centre += m.positions[static_cast<size_t>(e.first)];
-  if (rim.size() < 6) throw std::runtime_error("the demo's right eye has no opening to close");
-  const int c = static_cast<int>(m.positions.size());
-  m.positions.push_back(centre / static_cast<double>(rim.size()));
-  for (const auto& [a, b] : rim) {
-    for (int v : {b, a, c}) {
-      m.polyVerts.push_back(v);
-      if (!m.polyUV.empty()) m.polyUV.push_back(-1);
-      if (!m.polyNormal.empty()) m.polyNormal.push_back(-1);
-    }
-    m.polyStart.push_back(static_cast<int>(m.polyVerts.size()));
-  }
+  if (!bench::closeOpening(m, mid, 1.5)) throw std::runtime_error("the demo's right eye has no opening to close");
   return m;
 }
 
