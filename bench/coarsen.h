@@ -1,9 +1,9 @@
 // Mesh coarsening (and a smooth refinement, and closing an opening) for the
 // accuracy benchmark and the tests: a target decimated to fewer vertices by
-// halfedge collapses (OpenMesh's quadric decimater). A collapse moves no vertex, it only removes one, so
-// every vertex that survives is an original vertex at its original position:
-// its truth, mask bit and landmark role carry over unchanged, and E_rel on
-// the coarse mesh is exact.
+// halfedge collapses (OpenMesh's quadric decimater). A collapse moves no
+// vertex, it only removes one, so every vertex that survives is an original
+// vertex at its original position: its truth, mask bit and landmark role
+// carry over unchanged, and E_rel on the coarse mesh is exact.
 #pragma once
 #include "facetransfer/landmarks.h"
 #include "facetransfer/mesh.h"
