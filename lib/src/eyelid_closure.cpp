@@ -143,6 +143,12 @@ void TransferSetup::closeEyelids(const std::vector<Pose>& poses, const Points& b
     const Points moved = transferDisplacement(poses[static_cast<size_t>(blink)].displacement);
     const double closes = closing(targetPositions, moved, ut, lt);
     const double wanted = share * targetGap;
+    if (!(closes > 0.25 * wanted)) {
+      warnings_.push_back("the " + std::string(eyeName[e]) + " eye: " + poses[static_cast<size_t>(blink)].name +
+                          " barely closes it on the target, so its lids were left as transferred (check the lid "
+                          "landmarks)");
+      continue;
+    }
     // Lid landmarks are a weak measure of a closed-over eye: each 3 mm off
     // reads its gap 0.6 to 1.4 times the truth. Such an eye is only
     // narrowed, so that a blink does not push one lid through the other;
@@ -150,12 +156,6 @@ void TransferSetup::closeEyelids(const std::vector<Pose>& poses, const Points& b
     // closed-over dev_moved with 3 mm landmark noise blinked at E_rel 0.49
     // (its left eye read 1.39 of the base's and was scaled by 1.45).
     if (!rims && wanted > closes) continue;
-    if (!(closes > 0.25 * wanted)) {
-      warnings_.push_back("the " + std::string(eyeName[e]) + " eye: " + poses[static_cast<size_t>(blink)].name +
-                          " barely closes it on the target, so its lids were left as transferred (check the lid "
-                          "landmarks)");
-      continue;
-    }
     // Beyond a factor of two the measurement, not the face, is the likelier
     // culprit: capped there.
     const double scale = 1 + clear * (std::clamp(wanted / closes, 0.5, 2.0) - 1);

@@ -52,7 +52,6 @@ Mesh narrowRightEye(double factor) {
   return m;
 }
 
-
 // The mesh with the right eye's opening closed over, as a scanned head's is.
 Mesh closeRightEye(Mesh m) {
   const Landmarks& l = demoLandmarks();

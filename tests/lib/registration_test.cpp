@@ -124,7 +124,6 @@ TEST(OpeningSides, MovingTheLandmarksChangesNothing) {
     }
 }
 
-
 TEST(OpeningSides, AnOpeningOnlyOneFaceHasIsNoSeamOnEither) {
   Landmarks l;
   const Mesh m = test::slitFace(30, 36, &l);
@@ -147,6 +146,7 @@ TEST(OpeningSides, AnOpeningOnlyOneFaceHasIsNoSeamOnEither) {
   EXPECT_EQ(c, open);
   EXPECT_EQ(d, open);
 }
+
 TEST(ShapeAwareMotion, SameSizeFacesKeepTheBaseMotionInTheirUnits) {
   // 10x (cm -> mm), rotated, and 3% wider / 2% shorter than the base: an
   // identity difference, not a stretch, so the motion is just rotated and x10.
