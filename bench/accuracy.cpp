@@ -326,6 +326,8 @@ int main(int argc, char** argv) {
     else if (a == "--dead-zone") gTuning.registration.motionDeadZone = std::stod(v);
     else if (a == "--full-at") gTuning.registration.motionFullAt = std::stod(v);
     else if (a == "--raw-map") gRawMap = v == "on";
+    else if (a == "--reverse-weight") gTuning.registration.reverseWeight = std::stod(v);
+    else if (a == "--eyelid") gTuning.eyelidCorrection = v == "on";
     else if (a == "--noise-only")
       for (const auto& k : split(v)) gNoiseOnly.push_back(std::stoi(k));
     else if (a == "--dump") gDump = v;
@@ -334,7 +336,7 @@ int main(int argc, char** argv) {
     else if (a == "--motion-scale")
       gTuning.motionScale = v == "similarity" ? MotionScale::Similarity : v == "affine" ? MotionScale::Affine : MotionScale::Auto;
     else {
-      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S] [--eyelid on|off] [--reverse-weight W]\n", argv[0]);
       return 2;
     }
   }

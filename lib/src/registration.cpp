@@ -7,7 +7,9 @@
 // Stage 2 then solves for a displacement U_i per base vertex, minimising
 //   alpha * sum_i |U_i - mean of its neighbours' U|^2   (bending stiffness)
 // + sum_base   w_i |B_i + U_i - c_i|^2                  (base -> target: closest point,
-//                                                         then nearest vertex by position and normal)
+//                                                         then nearest vertex by position and normal,
+//                                                         blended with the target vertices whose
+//                                                         closest fitted point lies on i's triangles)
 // + beta  * sum_landmarks |B_l + U_l - T_l|^2
 // + gamma * sum_base boundary |B_i + U_i - b_i|^2       (openings onto openings)
 // with closest points from the previous iteration, as in Amberg et al.'s
@@ -398,6 +400,56 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     }, 512);
   };
 
+  // The target-to-base matches: each target vertex pulls the fit's point
+  // closest to it, through the base vertices of that point's triangle by
+  // their barycentric shares. A base vertex's goal becomes the blend of its
+  // own match and the mean of the pulls it gets (reverseWeight each), so
+  // the system matrix stays as it is.
+  std::vector<Vec3> pull(n);
+  std::vector<double> pullWeight(n);
+  // On a big target the affine fit's spread sample stands in for it here
+  // too, each sample pulling for the vertices it skips.
+  const double perSample =
+      static_cast<double>(std::count(targetPulls.begin(), targetPulls.end(), 1)) /
+      static_cast<double>(std::max<size_t>(targetSample.size(), 1));
+  auto useTargetMatches = [&] {
+    baseIndex.build(X);
+    std::vector<SurfaceHit> hits(m);
+    parallelFor(sampleOrder.size(), [&](size_t s) {
+      const size_t j = sampleOrder[s];
+      hits[j] = baseIndex.closest(T[j], tSide[j], &targetNormals[j], cosMax);
+    }, 512);
+    // Far matches dropped as the base's are, but by their own median: the
+    // base's matches close in on the target faster than the target's own
+    // on the fit, and their rejection distance dropped the ones that still
+    // said where the fit falls short (1.2x longer ICT cases, pooled 0.049 /
+    // 0.041 / 0.036 against 0.046 / 0.037 / 0.034 with their own).
+    std::vector<double> dist;
+    for (size_t j : targetSample)
+      if (hits[j].tri >= 0 && !baseIndex.onBoundary(hits[j])) dist.push_back(std::sqrt(hits[j].dist2));
+    const double far = std::max(4.0 * median(dist), 1e-3);
+    std::fill(pull.begin(), pull.end(), Vec3::Zero());
+    std::fill(pullWeight.begin(), pullWeight.end(), 0.0);
+    for (size_t j : targetSample) {
+      const SurfaceHit& h = hits[j];
+      if (h.tri < 0 || baseIndex.onBoundary(h) || h.dist2 > far * far) continue;
+      const Vec3 r = T[j] - h.point;
+      const auto& t = btris[static_cast<size_t>(h.tri)];
+      for (size_t k = 0; k < 3; ++k) {
+        pull[static_cast<size_t>(t[k])] += h.bary[k] * r;
+        pullWeight[static_cast<size_t>(t[k])] += h.bary[k];
+      }
+    }
+    for (size_t i = 0; i < n; ++i) {
+      if (!basePulled[i] || pullWeight[i] <= 0) continue;
+      const double own = bOk[i] ? 1.0 : 0.0, other = prm.reverseWeight * perSample * pullWeight[i];
+      const Vec3 theirs = X[i] + pull[i] / pullWeight[i];
+      const Vec3 mine = bOk[i] ? Vec3(bh[i].point) : Vec3::Zero();
+      bh[i].point = (own * mine + other * theirs) / (own + other);
+      bOk[i] = 1;
+    }
+  };
+
   // Stage 2: a displacement per vertex under a bending stiffness that
   // loosens step by step (the loop below).
   for (int step = 0; step < steps; ++step) {
@@ -408,6 +460,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
       report(progress, "registration", 0.2 + 0.8 * (step * prm.iterationsPerStep + it) / total);
       findMatches(false);
       useVertexGoals();
+      if (prm.reverseWeight > 0) useTargetMatches();
       Eigen::MatrixXd rhs(static_cast<Eigen::Index>(n), 3);
       for (size_t i = 0; i < n; ++i)
         rhs.row(static_cast<Eigen::Index>(i)) = dataWeight[i] * ((bOk[i] ? bh[i].point : X[i]) - B0[i]).transpose();

@@ -212,20 +212,36 @@ TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTargetWithSnappedLandmarks) 
 // landmarks span only ~3 cm in depth, so the surfaces must find the stretch;
 // with closest points as point goals the affine stage crept towards it and
 // read ~1.1x on dev_dense_id (pooled E_rel 0.093, jawOpen 0.098).
-TEST_P(IctCases, RegistrationCarriesAFaceStretchedInDepth) {
-  const std::string dir = test::ictDir() + "/targets/" + GetParam().name;
-  EvalCase c = loadEvalCase(dir);
-  Mesh target = readMesh(dir + "/neutral.obj");
-  const Landmarks tl = readLandmarks(dir + "/landmarks.json", target);
+// A shared case stretched 1.2x along one of its file's axes, about its
+// centroid; stretch() does the same to a truth shape.
+struct StretchedCase {
+  EvalCase c;
+  Mesh target;
+  Landmarks tl;
   Vec3 centre = Vec3::Zero();
-  for (const Vec3& x : target.positions) centre += x / static_cast<double>(target.vertexCount());
-  auto deeper = [&](Points x) {
-    for (Vec3& p : x) p.z() = centre.z() + 1.2 * (p.z() - centre.z());
-    return x;
-  };
-  target.positions = deeper(target.positions);
-  c.neutral = target.positions;
+  int axis;
 
+  StretchedCase(const std::string& name, int along) : axis(along) {
+    const std::string dir = test::ictDir() + "/targets/" + name;
+    c = loadEvalCase(dir);
+    target = readMesh(dir + "/neutral.obj");
+    tl = readLandmarks(dir + "/landmarks.json", target);
+    for (const Vec3& x : target.positions) centre += x / static_cast<double>(target.vertexCount());
+    target.positions = stretch(target.positions);
+    c.neutral = target.positions;
+  }
+  Points stretch(Points x) const {
+    for (Vec3& p : x) p[axis] = centre[axis] + 1.2 * (p[axis] - centre[axis]);
+    return x;
+  }
+};
+
+TEST_P(IctCases, RegistrationCarriesAFaceStretchedInDepth) {
+  const StretchedCase sc(GetParam().name, 2);
+  const EvalCase& c = sc.c;
+  const Mesh& target = sc.target;
+  const Landmarks& tl = sc.tl;
+  auto deeper = [&](const Points& x) { return sc.stretch(x); };
   const IctBase& b = ictBase();
   const TransferSetup setup(b.base.neutral, b.lms, target, tl, registrationSettings());
   double err = 0, motion = 0;
@@ -240,6 +256,35 @@ TEST_P(IctCases, RegistrationCarriesAFaceStretchedInDepth) {
     EXPECT_LE(r.eRel, e == "jawOpen" ? 0.08 : 0.15) << e;
   }
   EXPECT_LE(err / motion, 0.08);
+}
+
+// A face 1.2x longer than the case (along the file's y about its centroid,
+// the bench's "stretch"), its truth stretched alike: the fit bends most
+// here, and the target's own vertices pulling the fit onto them
+// (reverseWeight) took pooled E_rel from 0.052 / 0.044 / 0.038 to 0.046 /
+// 0.037 / 0.034 (remesh / dense / moved).
+TEST_P(IctCases, RegistrationFollowsALongerFaceBetterWithTheTargetsOwnMatches) {
+  const StretchedCase sc(GetParam().name, 1);
+  const EvalCase& c = sc.c;
+  const IctBase& b = ictBase();
+  auto pooled = [&](double reverseWeight) {
+    Settings s = registrationSettings();
+    s.registration.reverseWeight = reverseWeight;
+    const TransferSetup setup(b.base.neutral, b.lms, sc.target, sc.tl, s);
+    double err = 0, motion = 0;
+    for (const auto& e : c.expressions) {
+      Points pred = setup.transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
+      for (size_t v = 0; v < pred.size(); ++v) pred[v] += sc.target.positions[v];
+      const EvalRow r = scoreExpression(c, e, sc.stretch(c.truth(e)), pred);
+      err += r.sumErr;
+      motion += r.sumMotion;
+    }
+    return err / motion;
+  };
+  const double without = pooled(0), with = pooled(RegistrationParams{}.reverseWeight);
+  std::printf("%s 1.2x longer: pooled E_rel %.3f, without the target's matches %.3f\n", GetParam().name, with, without);
+  EXPECT_LT(with, without - 0.002);
+  EXPECT_LE(with, 0.06);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, IctCases,

@@ -116,6 +116,18 @@ struct RegistrationParams {
   double lidLandmarkShare = 0.5;
   /// Weight of a base boundary vertex pulled onto the target's boundary.
   double boundaryWeight = 5;
+  /// Weight of the target-to-base closest points in the non-rigid stage,
+  /// per target vertex against a base vertex's own match. The base's
+  /// matches only say where each base point should land, so a part of the
+  /// target no base point comes near pulled on nothing, and the fit could
+  /// cover it loosely. ICT cases (remesh / dense / moved), pooled E_rel
+  /// 0.027 / 0.042 / 0.033 -> 0.028 / 0.038 / 0.031; 1.2x longer 0.052 /
+  /// 0.044 / 0.038 -> 0.046 / 0.037 / 0.034; eyes closed over, dev_moved's
+  /// eyeBlink_L / _R 0.156 / 0.161 -> 0.149 / 0.153. Of 111 bench rows
+  /// (stretches, coarse, closed, ten landmark-noise draws) 75 better, 19
+  /// worse (most by 0.001, remesh at 1500 vertices' eyeBlink_L 0.129 ->
+  /// 0.143). 0: off.
+  double reverseWeight = 1;
   /// A base rim vertex is pulled onto the target's rim (its own side of the
   /// opening) from up to this many times the matches' rejection distance
   /// (4x their median). At 1, a coarse target whose upper lid landmarks sat
