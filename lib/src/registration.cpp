@@ -45,6 +45,9 @@ double median(std::vector<double> v) {
   return *mid;
 }
 
+// Matches beyond four times their median distance are dropped.
+double rejectionDistance(std::vector<double> distances) { return std::max(4.0 * median(std::move(distances)), 1e-3); }
+
 bool normalsAgree(const Vec3& a, const Vec3& b, double cosMax) { return a.dot(b) >= cosMax; }
 
 Vec3 hitNormal(const Points& normals, const std::array<int, 3>& t, const std::array<double, 3>& w) {
@@ -249,7 +252,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
       tOk[j] = targetPulls[j] && h.tri >= 0 && !baseIndex.onBoundary(h) &&
                normalsAgree(targetNormals[j], hitNormal(xNormals, btris[static_cast<size_t>(h.tri)], h.bary), cosMax);
     }
-    reject = std::max(4.0 * median(bd), 1e-3);
+    reject = rejectionDistance(std::move(bd));
     for (size_t i = 0; i < n; ++i)
       if (bOk[i] && bh[i].dist2 > reject * reject) bOk[i] = 0;
     for (size_t j : targetSample)
@@ -414,10 +417,9 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
       static_cast<double>(std::max<size_t>(targetSample.size(), 1));
   auto useTargetMatches = [&] {
     baseIndex.build(X);
-    std::vector<SurfaceHit> hits(m);
     parallelFor(sampleOrder.size(), [&](size_t s) {
       const size_t j = sampleOrder[s];
-      hits[j] = baseIndex.closest(T[j], tSide[j], &targetNormals[j], cosMax);
+      th[j] = baseIndex.closest(T[j], tSide[j], &targetNormals[j], cosMax);
     }, 512);
     // Far matches dropped as the base's are, but by their own median: the
     // base's matches close in on the target faster than the target's own
@@ -426,12 +428,12 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     // 0.041 / 0.036 against 0.046 / 0.037 / 0.034 with their own).
     std::vector<double> dist;
     for (size_t j : targetSample)
-      if (hits[j].tri >= 0 && !baseIndex.onBoundary(hits[j])) dist.push_back(std::sqrt(hits[j].dist2));
-    const double far = std::max(4.0 * median(dist), 1e-3);
+      if (th[j].tri >= 0 && !baseIndex.onBoundary(th[j])) dist.push_back(std::sqrt(th[j].dist2));
+    const double far = rejectionDistance(std::move(dist));
     std::fill(pull.begin(), pull.end(), Vec3::Zero());
     std::fill(pullWeight.begin(), pullWeight.end(), 0.0);
     for (size_t j : targetSample) {
-      const SurfaceHit& h = hits[j];
+      const SurfaceHit& h = th[j];
       if (h.tri < 0 || baseIndex.onBoundary(h) || h.dist2 > far * far) continue;
       const Vec3 r = T[j] - h.point;
       const auto& t = btris[static_cast<size_t>(h.tri)];

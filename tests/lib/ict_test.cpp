@@ -207,11 +207,6 @@ TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTargetWithSnappedLandmarks) 
   }
 }
 
-// A face 1.2x deeper than the case (about its centroid, along its own z:
-// for dev_moved an axis oblique to the face), its truth stretched alike. The
-// landmarks span only ~3 cm in depth, so the surfaces must find the stretch;
-// with closest points as point goals the affine stage crept towards it and
-// read ~1.1x on dev_dense_id (pooled E_rel 0.093, jawOpen 0.098).
 // A shared case stretched 1.2x along one of its file's axes, about its
 // centroid; stretch() does the same to a truth shape.
 struct StretchedCase {
@@ -236,20 +231,20 @@ struct StretchedCase {
   }
 };
 
+// A face 1.2x deeper than the case (about its centroid, along its own z:
+// for dev_moved an axis oblique to the face), its truth stretched alike. The
+// landmarks span only ~3 cm in depth, so the surfaces must find the stretch;
+// with closest points as point goals the affine stage crept towards it and
+// read ~1.1x on dev_dense_id (pooled E_rel 0.093, jawOpen 0.098).
 TEST_P(IctCases, RegistrationCarriesAFaceStretchedInDepth) {
   const StretchedCase sc(GetParam().name, 2);
-  const EvalCase& c = sc.c;
-  const Mesh& target = sc.target;
-  const Landmarks& tl = sc.tl;
-  auto deeper = [&](const Points& x) { return sc.stretch(x); };
   const IctBase& b = ictBase();
-  const TransferSetup setup(b.base.neutral, b.lms, target, tl, registrationSettings());
+  const TransferSetup setup(b.base.neutral, b.lms, sc.target, sc.tl, registrationSettings());
   double err = 0, motion = 0;
   for (const std::string e : {"eyeBlink_L", "eyeBlink_R", "jawOpen", "mouthSmile_L"}) {
-    const Points truth = deeper(c.truth(e));
     Points pred = setup.transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
-    for (size_t v = 0; v < pred.size(); ++v) pred[v] += target.positions[v];
-    const EvalRow r = scoreExpression(c, e, truth, pred);
+    for (size_t v = 0; v < pred.size(); ++v) pred[v] += sc.target.positions[v];
+    const EvalRow r = scoreExpression(sc.c, e, sc.stretch(sc.c.truth(e)), pred);
     std::printf("%s 1.2x deeper: %s E_rel %.3f\n", GetParam().name, e.c_str(), r.eRel);
     err += r.sumErr;
     motion += r.sumMotion;
