@@ -288,7 +288,7 @@ void run(const BaseModel& base, const Landmarks& bl, const Case& c, const std::s
   }
   auto g = [&](const char* k) { return groups.count(k) ? groups[k].eRel() : NAN; };
   auto e = [&](const char* k) { return named.count(k) ? named[k].eRel() : NAN; };
-  std::printf("%-24s %-12s %6.3f | %5.3f %5.3f %5.3f %5.3f %5.3f | %5.3f %5.3f %5.3f | %6.2f %6.2f\n",
+  std::printf("%-24s %-12s %7.4f | %5.3f %5.3f %5.3f %5.3f %5.3f | %5.3f %5.3f %5.3f | %6.2f %6.2f\n",
               c.name.c_str(), methodName.c_str(), pooled.eRel(), g("brows"), g("eyes"), g("mouth"),
               g("jaw"), g("cheek/nose"), e("eyeBlink_L"), e("eyeBlink_R"), e("jawOpen"), setupS,
               poseMs / static_cast<double>(std::max<size_t>(1, c.truth.size())));
@@ -327,6 +327,7 @@ int main(int argc, char** argv) {
     else if (a == "--full-at") gTuning.registration.motionFullAt = std::stod(v);
     else if (a == "--raw-map") gRawMap = v == "on";
     else if (a == "--reverse-weight") gTuning.registration.reverseWeight = std::stod(v);
+    else if (a == "--normal-shot-ratio") gTuning.registration.normalShotRatio = std::stod(v);
     else if (a == "--eyelid") gTuning.eyelidCorrection = v == "on";
     else if (a == "--noise-only")
       for (const auto& k : split(v)) gNoiseOnly.push_back(std::stoi(k));
@@ -336,7 +337,7 @@ int main(int argc, char** argv) {
     else if (a == "--motion-scale")
       gTuning.motionScale = v == "similarity" ? MotionScale::Similarity : v == "affine" ? MotionScale::Affine : MotionScale::Auto;
     else {
-      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S] [--eyelid on|off] [--reverse-weight W]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S] [--eyelid on|off] [--reverse-weight W] [--normal-shot-ratio R]\n", argv[0]);
       return 2;
     }
   }
@@ -348,7 +349,7 @@ int main(int argc, char** argv) {
   try {
     const BaseModel base = loadBaseObjFolder(ict + "/base/neutral.obj", ict + "/base/shapes");
     const Landmarks bl = readLandmarks(ict + "/base/landmarks.json", base.neutral);
-    std::printf("%-24s %-12s %6s | %5s %5s %5s %5s %5s | %5s %5s %5s | %6s %6s\n", "case", "method",
+    std::printf("%-24s %-12s %7s | %5s %5s %5s %5s %5s | %5s %5s %5s | %6s %6s\n", "case", "method",
                 "pooled", "brows", "eyes", "mouth", "jaw", "ch/no", "blnkL", "blnkR", "jawOp", "setupS",
                 "poseMs");
     for (const auto& name : cases) {

@@ -15,7 +15,9 @@
 // with closest points from the previous iteration, as in Amberg et al.'s
 // optimal-step ICP. Matches that cross a seam, land on a boundary from the
 // inside, or face the wrong way are dropped. Alpha goes from stiff to loose;
-// beta decays with it, so the landmarks only start the fit.
+// beta decays with it, so the landmarks only start the fit. Each target
+// vertex then takes the fit's closest point, or on a target much coarser
+// than the base the fit's point along the vertex's normal.
 #include "facetransfer/registration.h"
 
 #include "facetransfer/error.h"
@@ -55,6 +57,55 @@ Vec3 hitNormal(const Points& normals, const std::array<int, 3>& t, const std::ar
   const double len = n.norm();
   return len > 0 ? Vec3(n / len) : n;
 }
+
+double meanEdgeLength(const Points& x, const std::array<int, 3>& t) {
+  return ((x[t[0]] - x[t[1]]).norm() + (x[t[1]] - x[t[2]]).norm() + (x[t[2]] - x[t[0]]).norm()) / 3.0;
+}
+
+// Per vertex, the mean length of the edges at it (each edge counted once
+// per triangle that has it).
+std::vector<double> meanEdgeLengths(const Points& x, const std::vector<std::array<int, 3>>& tris) {
+  std::vector<double> sum(x.size(), 0.0), count(x.size(), 0.0);
+  for (const auto& t : tris)
+    for (size_t k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      const double l = (x[a] - x[b]).norm();
+      sum[a] += l, sum[b] += l, count[a] += 1, count[b] += 1;
+    }
+  for (size_t v = 0; v < x.size(); ++v) sum[v] = count[v] > 0 ? sum[v] / count[v] : 0.0;
+  return sum;
+}
+
+// The target's vertex normals from only the triangles the fit covers: the
+// fit's point closest to a triangle's centre lies inside the fit, not on its
+// boundary, and within `reach`. A face with its eyes closed over has
+// triangles across each opening that the base has no surface for; they tilt
+// the normals of the lid vertices around them (zero where no triangle is left).
+Points coveredNormals(const Points& x, const std::vector<std::array<int, 3>>& tris, const SurfaceIndex& fit,
+                      const std::vector<signed char>& sides, double reach) {
+  std::vector<char> covered(tris.size());
+  parallelFor(tris.size(), [&](size_t f) {
+    const auto& t = tris[f];
+    const SurfaceHit h = fit.closest((x[t[0]] + x[t[1]] + x[t[2]]) / 3.0, sides[static_cast<size_t>(t[0])]);
+    covered[f] = h.tri >= 0 && !fit.onBoundary(h) && h.dist2 <= reach * reach;
+  }, 512);
+  Points n(x.size(), Vec3::Zero());
+  for (size_t f = 0; f < tris.size(); ++f) {
+    if (!covered[f]) continue;
+    const auto& t = tris[f];
+    const Vec3 a = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);  // |a| = 2 * area: area weighting
+    for (int k = 0; k < 3; ++k) n[t[k]] += a;
+  }
+  for (auto& v : n) {
+    const double len = v.norm();
+    if (len > 0) v /= len;
+  }
+  return n;
+}
+
+// A shot along the normal may land up to this many times as far as the
+// closest point: past that it has left the patch under the vertex.
+constexpr double kNormalShotReach = 1.5;
 
 // L^T L with L the mean-value graph Laplacian (L x)_i = x_i - mean of its
 // neighbours: it penalizes changes of the displacement's slope rather than
@@ -489,6 +540,13 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   // vertices cuts across the base's fold there.
   baseIndex.build(X);
   const BoundaryCurve baseBoundary(btris, bSide);
+  // Where the target is much coarser than the fit, its vertex takes the
+  // fit's point straight along its own normal instead (normalShotRatio);
+  // not on a boundary, where the normal has only one side's triangles (and
+  // a rim takes the base's rim below).
+  const bool shoot = prm.normalShotRatio > 0;
+  const Points shotNormals = shoot ? coveredNormals(T, ttris, baseIndex, tSide, reject) : Points{};
+  const std::vector<double> targetEdge = shoot ? meanEdgeLengths(T, ttris) : std::vector<double>{};
   out.targetToBase.vertex.resize(m);
   out.targetToBase.weight.resize(m);
   parallelFor(m, [&](size_t k) {
@@ -496,6 +554,12 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     const auto r = static_cast<size_t>(rep[j]);
     SurfaceHit h = baseIndex.closest(T[j], tSide[j], &targetNormals[r], 0.0);
     if (h.tri < 0) h = baseIndex.closest(T[j], tSide[j]);
+    if (shoot && h.tri >= 0 && !targetIndex.boundary()[r] && shotNormals[r].squaredNorm() > 0 &&
+        targetEdge[r] >= prm.normalShotRatio * meanEdgeLength(X, btris[static_cast<size_t>(h.tri)])) {
+      const SurfaceHit shot =
+          baseIndex.alongNormal(T[j], shotNormals[r], kNormalShotReach * std::sqrt(h.dist2) + 1e-12, tSide[j]);
+      if (shot.tri >= 0) h = shot;
+    }
     if (tSide[j] != NoSide && targetIndex.boundary()[j]) {
       const SurfaceHit rim = baseBoundary.closest(X, T[j], tSide[j]);
       if (rim.tri >= 0 && rim.dist2 <= reject * reject) h = rim;

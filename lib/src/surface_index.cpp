@@ -278,6 +278,11 @@ void SurfaceIndex::build(const Points& positions) {
   tree_ = std::make_unique<PointTree>(position_, std::move(ids));
 }
 
+size_t SurfaceIndex::nearestAllowed(const Vec3& p, int excluded, size_t k, int* ids, double* d2) const {
+  if (excluded == NoSide) return tree_->nearest(p, k, ids, d2);
+  return tree_->nearestWhere(p, k, ids, d2, [&](int v) { return side_[static_cast<size_t>(v)] != excluded; });
+}
+
 SurfaceHit SurfaceIndex::closest(const Vec3& p, int side, const Vec3* normal, double cosMax) const {
   const int excluded = oppositeSide(side);
   // On a face mesh the closest surface point lies on a triangle around one of
@@ -285,9 +290,7 @@ SurfaceHit SurfaceIndex::closest(const Vec3& p, int side, const Vec3* normal, do
   constexpr size_t K = 8;
   int ids[K];
   double d2[K];
-  const size_t found = excluded == NoSide
-                           ? tree_->nearest(p, K, ids, d2)
-                           : tree_->nearestWhere(p, K, ids, d2, [&](int v) { return side_[static_cast<size_t>(v)] != excluded; });
+  const size_t found = nearestAllowed(p, excluded, K, ids, d2);
   SurfaceHit best;
   best.dist2 = std::numeric_limits<double>::infinity();
   // The nearest vertices are neighbours, so their fans overlap: each
@@ -323,6 +326,44 @@ SurfaceHit SurfaceIndex::closest(const Vec3& p, int side, const Vec3* normal, do
         best = {original_[static_cast<size_t>(ti)], w, q, d};
         bestDist = std::sqrt(d);
       }
+    }
+  return best;
+}
+
+SurfaceHit SurfaceIndex::alongNormal(const Vec3& p, const Vec3& normal, double reach, int side) const {
+  const int excluded = oppositeSide(side);
+  const unsigned excludedBit = excluded != NoSide ? 1u << excluded : 0u;
+  // The line meets the surface within reach of p, so near p's nearest
+  // vertices; 16 of them cover a fan or two around the foot.
+  constexpr size_t K = 16;
+  int ids[K];
+  double d2[K];
+  const size_t found = nearestAllowed(p, excluded, K, ids, d2);
+  SurfaceHit best;
+  double bestT = reach;
+  for (size_t k = 0; k < found; ++k)
+    for (int i = around_.start[static_cast<size_t>(ids[k])]; i < around_.start[static_cast<size_t>(ids[k]) + 1]; ++i) {
+      const int ti = around_.tri[static_cast<size_t>(i)];
+      if (triSides_[static_cast<size_t>(ti)] & excludedBit) continue;
+      const TriangleGeometry& g = geometry_[static_cast<size_t>(ti)];
+      if (!(g.normalLength > 0) || g.normal.dot(normal) <= 0) continue;
+      const auto& c = corner_[static_cast<size_t>(ti)];
+      const Vec3 &a = position_[static_cast<size_t>(c[0])], &b = position_[static_cast<size_t>(c[1])],
+                 &e = position_[static_cast<size_t>(c[2])];
+      // Moeller-Trumbore: p + t n = a + u (b - a) + v (e - a).
+      const Vec3 e1 = b - a, e2 = e - a, pv = normal.cross(e2);
+      const double det = e1.dot(pv);
+      if (det == 0) continue;
+      const Vec3 tv = p - a;
+      const double u = tv.dot(pv) / det;
+      if (u < 0 || u > 1) continue;
+      const Vec3 qv = tv.cross(e1);
+      const double v = normal.dot(qv) / det;
+      if (v < 0 || u + v > 1) continue;
+      const double t = e2.dot(qv) / det;
+      if (std::abs(t) >= bestT) continue;
+      bestT = std::abs(t);
+      best = {original_[static_cast<size_t>(ti)], {1 - u - v, u, v}, p + t * normal, t * t};
     }
   return best;
 }

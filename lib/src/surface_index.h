@@ -91,6 +91,12 @@ public:
   /// point on a lid finds the lid, not the fold behind it.
   SurfaceHit closest(const Vec3& p, int side, const Vec3* normal = nullptr, double cosMax = -1) const;
 
+  /// The surface point on the line through p along the unit `normal`
+  /// nearest p, within `reach` of it, on a triangle facing the normal's way
+  /// and allowed for a query from `side`; tri < 0 when there is none. Only
+  /// the triangles around p's nearest vertices are tried.
+  SurfaceHit alongNormal(const Vec3& p, const Vec3& normal, double reach, int side) const;
+
   const std::vector<std::array<int, 3>>& tris() const { return *tris_; }
   /// True for vertices on a boundary edge (mouth, eyes, neck cut).
   const std::vector<char>& boundary() const { return boundary_; }
@@ -99,6 +105,9 @@ public:
   const std::vector<signed char>& sides() const { return sides_; }
 
 private:
+  /// Up to k nearest internal vertices not on the `excluded` side.
+  size_t nearestAllowed(const Vec3& p, int excluded, size_t k, int* ids, double* d2) const;
+
   const std::vector<std::array<int, 3>>* tris_;
   std::vector<signed char> sides_;
   std::vector<char> boundary_;

@@ -196,14 +196,15 @@ TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTarget) {
 // the eye openings' rims). The base's upper rims were then left 2-3 mm from
 // the target's, beyond the matches' rejection distance, and never pulled
 // onto them (eyeBlink 0.32 to 0.38); the rims now reach twice as far as
-// other matches. dev_moved's left blink is still over the 0.15 here.
+// other matches. dev_moved's left lid then still slid towards its fold
+// (eyeBlink_L 0.166) until its vertices took the fit's point along their
+// normals (normalShotRatio): 0.125.
 TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTargetWithSnappedLandmarks) {
   const CoarseCase cc(GetParam().name, 2500, false);
-  const double bar = std::string(GetParam().name) == "dev_moved" ? 0.18 : 0.15;
   for (const std::string e : {"eyeBlink_L", "eyeBlink_R"}) {
     const EvalRow r = cc.score(e);
     std::printf("%s coarse, snapped landmarks: %s E_rel %.3f\n", GetParam().name, e.c_str(), r.eRel);
-    EXPECT_LE(r.eRel, bar) << e;
+    EXPECT_LE(r.eRel, 0.15) << e;
   }
 }
 

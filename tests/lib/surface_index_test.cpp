@@ -55,21 +55,34 @@ struct Sheet {
   }();
 };
 
+// Random query points near the sheet: off a random vertex along its normal
+// and sideways, by up to ~half an edge.
+struct NearSheet {
+  const Sheet& s;
+  std::mt19937 rng;
+  std::uniform_int_distribution<size_t> vertex;
+  std::uniform_real_distribution<double> u{-1, 1};
+  static constexpr double edge = 1.0 / 40;
+  NearSheet(const Sheet& sheet, unsigned seed) : s(sheet), rng(seed), vertex(0, sheet.mesh.vertexCount() - 1) {}
+  double any() { return u(rng); }
+  /// A point near the vertex it also returns.
+  std::pair<Vec3, size_t> draw() {
+    const size_t v = vertex(rng);
+    const double along = any(), x = any(), y = any();
+    return {s.mesh.positions[v] + 0.5 * edge * (along * s.normals[v] + Vec3(x, y, 0)), v};
+  }
+};
+
 }  // namespace
 
 TEST(SurfaceIndex, NearTheSurfaceItFindsTheClosestAllowedPoint) {
   const Sheet s;
   SurfaceIndex index(s.tris, s.sides, s.mesh.vertexCount());
   index.build(s.mesh.positions);
-  std::mt19937 rng(3);
-  std::uniform_int_distribution<size_t> vertex(0, s.mesh.vertexCount() - 1);
-  std::uniform_real_distribution<double> u(-1, 1);
-  const double edge = 1.0 / 40;
+  NearSheet near(s, 3);
   int checked = 0;
   for (int q = 0; q < 400; ++q) {
-    const size_t v = vertex(rng);
-    // Off a vertex along its normal and sideways, by up to ~half an edge.
-    const Vec3 p = s.mesh.positions[v] + 0.5 * edge * (u(rng) * s.normals[v] + Vec3(u(rng), u(rng), 0));
+    const auto [p, v] = near.draw();
     const int side = q % 3 == 0 ? LowerLipSide : NoSide;
     const Vec3* normal = q % 2 ? &s.normals[v] : nullptr;
     const SurfaceHit h = index.closest(p, side, normal, 0.5);
@@ -121,6 +134,60 @@ TEST(SurfaceIndex, TrianglesFacingAwayAreNotMatched) {
   EXPECT_EQ(after.tri, before.tri);
   EXPECT_NEAR(after.dist2, before.dist2, 1e-15);
   EXPECT_GT(index.closest(p, NoSide).dist2, 0.5);  // the old place is now 1 away
+}
+
+// Where the line through p along d meets an allowed triangle facing d's
+// way, nearest p and within reach: the parameter t of p + t d (NaN: none).
+double bruteAlong(const Points& x, const std::vector<std::array<int, 3>>& tris, const std::vector<signed char>& sides,
+                  const Vec3& p, const Vec3& d, double reach, int side) {
+  const int excluded = oppositeSide(side);
+  double best = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& t : tris) {
+    if (excluded != NoSide && (sides[t[0]] == excluded || sides[t[1]] == excluded || sides[t[2]] == excluded)) continue;
+    const Vec3 fn = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
+    if (fn.dot(d) <= 0) continue;
+    // p + t d = a + u (b - a) + v (c - a), as a 3 x 3 system.
+    Eigen::Matrix3d M;
+    M << x[t[1]] - x[t[0]], x[t[2]] - x[t[0]], -d;
+    const Vec3 uvt = M.partialPivLu().solve(p - x[t[0]]);
+    if (uvt[0] < 0 || uvt[1] < 0 || uvt[0] + uvt[1] > 1 || std::abs(uvt[2]) > reach) continue;
+    if (std::isnan(best) || std::abs(uvt[2]) < std::abs(best)) best = uvt[2];
+  }
+  return best;
+}
+
+TEST(SurfaceIndex, AlongANormalItFindsWhereTheLineMeetsTheSurface) {
+  const Sheet s;
+  SurfaceIndex index(s.tris, s.sides, s.mesh.vertexCount());
+  index.build(s.mesh.positions);
+  NearSheet near(s, 11);
+  int hits = 0, misses = 0;
+  for (int q = 0; q < 400; ++q) {
+    const auto [p, v] = near.draw();
+    // Tilted from the vertex normal by up to ~35 degrees.
+    const double x = near.any(), y = near.any(), z = near.any();
+    Vec3 d = (s.normals[v] + 0.7 * Vec3(x, y, z)).normalized();
+    if (q % 4 == 0) d = -d;  // facing away from every nearby triangle: no hit
+    const double reach = q % 5 == 0 ? 0.1 * NearSheet::edge : NearSheet::edge;
+    const int side = q % 3 == 0 ? LowerLipSide : NoSide;
+    const SurfaceHit h = index.alongNormal(p, d, reach, side);
+    const double t = bruteAlong(s.mesh.positions, s.tris, s.sides, p, d, reach, side);
+    ASSERT_EQ(h.tri >= 0, !std::isnan(t)) << q;
+    if (h.tri < 0) {
+      ++misses;
+      continue;
+    }
+    ++hits;
+    EXPECT_NEAR((h.point - p).dot(d), t, 1e-12) << q;
+    EXPECT_LT(((h.point - p) - (h.point - p).dot(d) * d).norm(), 1e-12) << "on the line";
+    const auto& tri = s.tris[static_cast<size_t>(h.tri)];
+    const Vec3 fromBary = h.bary[0] * s.mesh.positions[tri[0]] + h.bary[1] * s.mesh.positions[tri[1]] +
+                          h.bary[2] * s.mesh.positions[tri[2]];
+    EXPECT_LT((fromBary - h.point).norm(), 1e-12) << "on the surface";
+    EXPECT_NEAR(h.dist2, t * t, 1e-15);
+  }
+  EXPECT_GT(hits, 150);
+  EXPECT_GT(misses, 80);  // the reversed quarter and the short reaches
 }
 
 TEST(BoundaryCurve, FindsTheClosestPointOnTheBoundaryEdgesNotJustAVertex) {

@@ -191,6 +191,20 @@ struct RegistrationParams {
   /// from 0.034/0.049/0.042 to 0.032/0.041/0.035 and the worst rise under
   /// landmark noise from 0.019 to 0.012 (1.0: 0.042 and 0.016; 0.7: 0.042).
   double fitReach = 0.85;
+  /// Where the target is coarser than the fit by this factor (the mean
+  /// length of a target vertex's edges against that of the fitted base
+  /// triangle under it), a target vertex takes the fit's point straight
+  /// along its own normal rather than the closest one. A coarse target's
+  /// triangles are chords of its surface and the fit bends along them, so
+  /// near a vertex (which lies on the surface) the fit runs above or below
+  /// it, and on a curved lid the closest fit point slides towards the fold.
+  /// ICT cases: dev_moved at 2500 / 5000 vertices (landmarks snapped)
+  /// eyeBlink_L 0.166 / 0.159 -> 0.125 / 0.126; eyes closed over, blinks
+  /// 0.112 / 0.107, 0.120 / 0.109, 0.149 / 0.153 -> 0.099 / 0.094, 0.116 /
+  /// 0.104, 0.146 / 0.149 (remesh / dense / moved); plain pooled unchanged;
+  /// dev_dense_id at 5000 snapped vertices 0.114 / 0.122 -> 0.122 / 0.131.
+  /// At 1.5 the plain remesh's pooled 0.0276 -> 0.0281. 0: closest points only.
+  double normalShotRatio = 2;
 };
 
 /// One side of the fit: positions in the common frame, triangles, seam sides
