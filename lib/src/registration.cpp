@@ -76,11 +76,12 @@ std::vector<double> meanEdgeLengths(const Points& x, const std::vector<std::arra
   return sum;
 }
 
-// The target's vertex normals from only the triangles the fit covers: the
-// fit's point closest to a triangle's centre lies inside the fit, not on its
-// boundary, and within `reach`. A face with its eyes closed over has
-// triangles across each opening that the base has no surface for; they tilt
-// the normals of the lid vertices around them (zero where no triangle is left).
+// The target's vertex normals (vertexNormals) from only the triangles the
+// fit covers: the fit's point closest to a triangle's centre lies inside the
+// fit, not on its boundary, and within `reach`. A face with its eyes closed
+// over has triangles across each opening that the base has no surface for;
+// they tilt the normals of the lid vertices around them. A vertex with no
+// covered triangle gets a zero normal.
 Points coveredNormals(const Points& x, const std::vector<std::array<int, 3>>& tris, const SurfaceIndex& fit,
                       const std::vector<signed char>& sides, double reach) {
   std::vector<char> covered(tris.size());
@@ -89,17 +90,18 @@ Points coveredNormals(const Points& x, const std::vector<std::array<int, 3>>& tr
     const SurfaceHit h = fit.closest((x[t[0]] + x[t[1]] + x[t[2]]) / 3.0, sides[static_cast<size_t>(t[0])]);
     covered[f] = h.tri >= 0 && !fit.onBoundary(h) && h.dist2 <= reach * reach;
   }, 512);
-  Points n(x.size(), Vec3::Zero());
-  for (size_t f = 0; f < tris.size(); ++f) {
-    if (!covered[f]) continue;
-    const auto& t = tris[f];
-    const Vec3 a = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);  // |a| = 2 * area: area weighting
-    for (int k = 0; k < 3; ++k) n[t[k]] += a;
-  }
-  for (auto& v : n) {
-    const double len = v.norm();
-    if (len > 0) v /= len;
-  }
+  std::vector<std::array<int, 3>> kept;
+  std::vector<char> touched(x.size(), 0);
+  for (size_t f = 0; f < tris.size(); ++f)
+    if (covered[f]) {
+      const auto& t = tris[f];
+      kept.push_back(t);
+      if ((x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).squaredNorm() > 0)  // a degenerate one gives no direction
+        for (int v : t) touched[static_cast<size_t>(v)] = 1;
+    }
+  Points n = vertexNormals(x, kept);
+  for (size_t v = 0; v < x.size(); ++v)
+    if (!touched[v]) n[v] = Vec3::Zero();
   return n;
 }
 
