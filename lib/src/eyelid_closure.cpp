@@ -68,6 +68,14 @@ constexpr double kLidDeadZone = 0.2, kLidFullAt = 0.35;
 // base has 20 per rim, dev_remesh_id and dev_moved (10k vertices) 6 or 7,
 // dev_dense_id (26k) 11 or 12, where the gaps read 0.93 to 1.04 of the base's.
 constexpr size_t kFewestRimVertices = 6;
+// The rims measure an eye only where they correspond: the fit puts the
+// base's rim points within this share of the target's gap of the target's
+// (their mean). On ICT's targets, plain, stretched, remeshed, coarse or
+// with 3 mm landmark noise, they are at most 0.14 apart; on the full ICT
+// head, whose face runs on into the eye sockets, its rims are the
+// sockets', 0.42 away, and read its eyes as 0.64 of the base's, so every
+// blink was halved (eyeBlink_L E_rel 0.40 on the face).
+constexpr double kRimsMeet = 0.25;
 
 // 0 below a, 1 above b, smooth between.
 double smoothstep(double a, double b, double t) {
@@ -104,8 +112,15 @@ void TransferSetup::closeEyelids(const std::vector<Pose>& poses, const Points& b
     // crossing it between two vertices 4 mm apart cuts off its curve, and at
     // 2500 vertices (2 to 5 per rim) ICT's eyes read as 0.65 to 1.26 of the
     // base's. Such an eye's lids keep the base's motion.
-    const bool rims = baseLids_[e].fewest > 0 && targetLids_[e].fewest > 0;
+    bool rims = baseLids_[e].fewest > 0 && targetLids_[e].fewest > 0;
     if (rims && targetLids_[e].fewest < kFewestRimVertices) continue;
+    if (rims) {
+      const LidMiddle &b = baseLids_[e], &t = targetLids_[e];
+      const double gap = (at(targetCommon_, t.upper) - at(targetCommon_, t.lower)).norm();
+      const double apart = 0.5 * ((at(fittedBase_, b.upper) - at(targetCommon_, t.upper)).norm() +
+                                  (at(fittedBase_, b.lower) - at(targetCommon_, t.lower)).norm());
+      rims = fittedBase_.size() == baseCount_ && gap > 0 && apart <= kRimsMeet * gap;
+    }
     const auto key = [](const std::vector<int>& keys, int l) {
       const int v = keys[static_cast<size_t>(l)];
       return RimPoint{v, v, 0};

@@ -223,6 +223,23 @@ TEST(PiecesIct, FaceOnlyBaseOntoTheFullHead) {
   EXPECT_LT(meanMotion(blink, kEyeballs), 0.01);
 }
 
+// With the base's poses, as the CLI and the app set up, the eyelid step
+// measures each eye. The full head's face runs on into its eye sockets, so
+// its openings' rims are the sockets', not the lids': across them its eyes
+// read 0.64 of the base's and every blink was halved (E_rel 0.40 on the
+// face). Its lids must keep the base's motion.
+TEST(PiecesIct, TheEyeSocketsRimsDoNotMeasureTheFullHeadsEyes) {
+  if (test::ictDir().empty()) GTEST_SKIP() << "../shared/data/ict is absent: full-head test skipped";
+  const Full& f = full();
+  const TransferSetup s(f.faceBase, f.faceLms, f.target, f.fullLms, Settings{});
+  EXPECT_DOUBLE_EQ(s.lidScales()[0], 1.0);
+  EXPECT_DOUBLE_EQ(s.lidScales()[1], 1.0);
+  for (const char* e : {"eyeBlink_L", "eyeBlink_R"}) {
+    const Points out = s.transferDisplacement(f.faceBase.poses.at(static_cast<size_t>(f.faceBase.poseIndex(e))).displacement);
+    EXPECT_LT(eRel(out, f.truth.at(e), kFace), 0.02) << e;
+  }
+}
+
 TEST(PiecesIct, FullBaseCarriesEveryPieceOntoAMovedFullHead) {
   if (test::ictDir().empty()) GTEST_SKIP() << "../shared/data/ict is absent: full-head test skipped";
   const Full& f = full();
