@@ -539,7 +539,11 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   // Each target vertex takes the base point the fit puts closest to it; one
   // on an opening's rim, the closest point of the base's rim: the rims
   // correspond, and on a coarse target the surface between a rim's few
-  // vertices cuts across the base's fold there.
+  // vertices cuts across the base's fold there. The rim is taken from as
+  // far as the fit pulled its rims (rimReach): on a coarse target the fit
+  // runs along the chords between the rim's vertices and stays off them by
+  // about the rejection distance, and a rim vertex just beyond it took a
+  // point up the lid instead.
   baseIndex.build(X);
   const BoundaryCurve baseBoundary(btris, bSide);
   // Where the target is much coarser than the fit, its vertex takes the
@@ -549,6 +553,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   const bool shoot = prm.normalShotRatio > 0;
   const Points shotNormals = shoot ? coveredNormals(T, ttris, baseIndex, tSide, reject) : Points{};
   const std::vector<double> targetEdge = shoot ? meanEdgeLengths(T, ttris) : std::vector<double>{};
+  const double rimReach = prm.rimReach * reject;
   out.targetToBase.vertex.resize(m);
   out.targetToBase.weight.resize(m);
   parallelFor(m, [&](size_t k) {
@@ -564,7 +569,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     }
     if (tSide[j] != NoSide && targetIndex.boundary()[j]) {
       const SurfaceHit rim = baseBoundary.closest(X, T[j], tSide[j]);
-      if (rim.tri >= 0 && rim.dist2 <= reject * reject) h = rim;
+      if (rim.tri >= 0 && rim.dist2 <= rimReach * rimReach) h = rim;
     }
     out.targetToBase.vertex[j] = btris[static_cast<size_t>(h.tri)];
     out.targetToBase.weight[j] = h.bary;

@@ -208,6 +208,20 @@ TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTargetWithSnappedLandmarks) 
   }
 }
 
+// At 1500 vertices an eye's upper rim is one or two vertices, and the fit,
+// running along the chords between them, stays off them by about the
+// rejection distance. dev_dense_id's upper rim vertex (landmarks snapped)
+// was just beyond it, took a point 3.9 mm up the lid and gave eyeBlink_R
+// 0.263; a rim vertex now takes the base's rim from as far as the fit
+// pulled the rims (0.160, still over the 0.15 bar at this size).
+TEST(IctCoarse, AVeryCoarseRimVertexTakesTheBasesRim) {
+  if (test::ictDir().empty()) GTEST_SKIP() << "../shared/data/ict is absent: real-face E_rel tests skipped";
+  const CoarseCase cc("dev_dense_id", 1500, false);
+  const EvalRow r = cc.score("eyeBlink_R");
+  std::printf("dev_dense_id at %zu vertices, snapped landmarks: eyeBlink_R E_rel %.3f\n", cc.k.mesh.vertexCount(), r.eRel);
+  EXPECT_LE(r.eRel, 0.2);
+}
+
 // A shared case stretched 1.2x along one of its file's axes, about its
 // centroid; stretch() does the same to a truth shape.
 struct StretchedCase {

@@ -138,7 +138,10 @@ struct RegistrationParams {
   /// A fixed reach of 1.5% of the face length fixed it as well but pulled
   /// a full head's lids towards its eye sockets, where the fit is so close
   /// that the rejection distance is ~0.1 mm (left lashes' blink 0.39 ->
-  /// 0.48). The final rim-to-rim correspondence keeps the rejection distance.
+  /// 0.48). A target rim vertex takes the base's rim from the same reach in
+  /// the final correspondence (at 1, 1500-vertex targets' eyeBlink_R:
+  /// dev_dense_id with snapped landmarks 0.263, dev_remesh_id 0.207; at 2,
+  /// 0.160 and 0.191; the other 109 bench rows within 0.0001).
   double rimReach = 2;
   /// Weight of the target-to-base closest points in the affine fit (per
   /// target vertex, relative to the base-to-target ones after both are
