@@ -114,12 +114,13 @@ void TransferSetup::closeEyelids(const std::vector<Pose>& poses, const Points& b
     // base's. Such an eye's lids keep the base's motion.
     bool rims = baseLids_[e].fewest > 0 && targetLids_[e].fewest > 0;
     if (rims && targetLids_[e].fewest < kFewestRimVertices) continue;
+    if (rims && fittedBase_.size() != baseCount_) rims = false;  // no fit to tell
     if (rims) {
       const LidMiddle &b = baseLids_[e], &t = targetLids_[e];
       const double gap = (at(targetCommon_, t.upper) - at(targetCommon_, t.lower)).norm();
       const double apart = 0.5 * ((at(fittedBase_, b.upper) - at(targetCommon_, t.upper)).norm() +
                                   (at(fittedBase_, b.lower) - at(targetCommon_, t.lower)).norm());
-      rims = fittedBase_.size() == baseCount_ && gap > 0 && apart <= kRimsMeet * gap;
+      rims = gap > 0 && apart <= kRimsMeet * gap;
     }
     const auto key = [](const std::vector<int>& keys, int l) {
       const int v = keys[static_cast<size_t>(l)];
