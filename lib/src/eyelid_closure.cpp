@@ -100,6 +100,15 @@ double closing(const Points& x, const Points& d, const RimPoint& upper, const Ri
 
 void TransferSetup::closeEyelids(const std::vector<Pose>& poses, const Points& basePositions,
                                  const Points& targetPositions) {
+  // Whether the fit puts the base's rim points on the target's (kRimsMeet);
+  // only the registration sets the rims, and its fit with them.
+  const auto rimsMeet = [&](const LidMiddle& b, const LidMiddle& t) {
+    if (fittedBase_.size() != baseCount_) return false;
+    const double gap = (at(targetCommon_, t.upper) - at(targetCommon_, t.lower)).norm();
+    const double apart = 0.5 * ((at(fittedBase_, b.upper) - at(targetCommon_, t.upper)).norm() +
+                                (at(fittedBase_, b.lower) - at(targetCommon_, t.lower)).norm());
+    return gap > 0 && apart <= kRimsMeet * gap;
+  };
   const char* eyeName[2] = {"right", "left"};
   const int landmarks[2][2] = {{lm::UpperRightEyelid, lm::LowerRightEyelid}, {lm::UpperLeftEyelid, lm::LowerLeftEyelid}};
   bool changed = false;
@@ -112,16 +121,9 @@ void TransferSetup::closeEyelids(const std::vector<Pose>& poses, const Points& b
     // crossing it between two vertices 4 mm apart cuts off its curve, and at
     // 2500 vertices (2 to 5 per rim) ICT's eyes read as 0.65 to 1.26 of the
     // base's. Such an eye's lids keep the base's motion.
-    bool rims = baseLids_[e].fewest > 0 && targetLids_[e].fewest > 0;
-    if (rims && targetLids_[e].fewest < kFewestRimVertices) continue;
-    if (rims && fittedBase_.size() != baseCount_) rims = false;  // no fit to tell
-    if (rims) {
-      const LidMiddle &b = baseLids_[e], &t = targetLids_[e];
-      const double gap = (at(targetCommon_, t.upper) - at(targetCommon_, t.lower)).norm();
-      const double apart = 0.5 * ((at(fittedBase_, b.upper) - at(targetCommon_, t.upper)).norm() +
-                                  (at(fittedBase_, b.lower) - at(targetCommon_, t.lower)).norm());
-      rims = gap > 0 && apart <= kRimsMeet * gap;
-    }
+    const bool bothOpen = baseLids_[e].fewest > 0 && targetLids_[e].fewest > 0;
+    if (bothOpen && targetLids_[e].fewest < kFewestRimVertices) continue;
+    const bool rims = bothOpen && rimsMeet(baseLids_[e], targetLids_[e]);
     const auto key = [](const std::vector<int>& keys, int l) {
       const int v = keys[static_cast<size_t>(l)];
       return RimPoint{v, v, 0};
