@@ -543,9 +543,18 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   // far as the fit pulled its rims (rimReach): on a coarse target the fit
   // runs along the chords between the rim's vertices and stays off them by
   // about the rejection distance, and a rim vertex just beyond it took a
-  // point up the lid instead.
+  // point up the lid instead. An opening's corner takes the base's opening
+  // too: it has no side where its rims' edges are longer than the sides'
+  // reach (a coarse target), and its closest point then lay on the base's
+  // lid a millimetre in front of the corner, which moves twice the
+  // corner's motion (dev_dense_id at 1500 snapped vertices: eyeBlink_L / _R
+  // 0.168 / 0.160 -> 0.114 / 0.126).
   baseIndex.build(X);
   const BoundaryCurve baseBoundary(btris, bSide);
+  auto onOpening = [&](const SurfaceHit& hit) {
+    const auto& tri = btris[static_cast<size_t>(hit.tri)];
+    return std::any_of(tri.begin(), tri.end(), [&](int v) { return bSide[static_cast<size_t>(v)] != NoSide; });
+  };
   // Where the target is much coarser than the fit, its vertex takes the
   // fit's point straight along its own normal instead (normalShotRatio);
   // not on a boundary, where the normal has only one side's triangles (and
@@ -567,9 +576,9 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
           baseIndex.alongNormal(T[j], shotNormals[r], kNormalShotReach * std::sqrt(h.dist2) + 1e-12, tSide[j]);
       if (shot.tri >= 0) h = shot;
     }
-    if (tSide[j] != NoSide && targetIndex.boundary()[j]) {
+    if (targetIndex.boundary()[j]) {
       const SurfaceHit rim = baseBoundary.closest(X, T[j], tSide[j]);
-      if (rim.tri >= 0 && rim.dist2 <= rimReach * rimReach) h = rim;
+      if (rim.tri >= 0 && rim.dist2 <= rimReach * rimReach && (tSide[j] != NoSide || onOpening(rim))) h = rim;
     }
     out.targetToBase.vertex[j] = btris[static_cast<size_t>(h.tri)];
     out.targetToBase.weight[j] = h.bary;

@@ -213,13 +213,28 @@ TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTargetWithSnappedLandmarks) 
 // rejection distance. dev_dense_id's upper rim vertex (landmarks snapped)
 // was just beyond it, took a point 3.9 mm up the lid and gave eyeBlink_R
 // 0.263; a rim vertex now takes the base's rim from as far as the fit
-// pulled the rims (0.160, still over the 0.15 bar at this size).
+// pulled the rims (0.160; 0.126 once the corners below took the base's).
 TEST(IctCoarse, AVeryCoarseRimVertexTakesTheBasesRim) {
   if (test::ictDir().empty()) GTEST_SKIP() << "../shared/data/ict is absent: real-face E_rel tests skipped";
   const CoarseCase cc("dev_dense_id", 1500, false);
   const EvalRow r = cc.score("eyeBlink_R");
   std::printf("dev_dense_id at %zu vertices, snapped landmarks: eyeBlink_R E_rel %.3f\n", cc.k.mesh.vertexCount(), r.eRel);
   EXPECT_LE(r.eRel, 0.2);
+}
+
+// The same target's eye corners: their rims' edges are longer than the
+// sides' reach, so they have no side and took their closest point, on the
+// base's lid about a millimetre in front of its corner, where a blink moves
+// the skin twice as far (eyeBlink_L / _R 0.168 / 0.160). An opening's
+// corner now takes the base's opening, as a rim vertex takes its rim.
+TEST(IctCoarse, AVeryCoarseEyeCornerTakesTheBasesOpening) {
+  if (test::ictDir().empty()) GTEST_SKIP() << "../shared/data/ict is absent: real-face E_rel tests skipped";
+  const CoarseCase cc("dev_dense_id", 1500, false);
+  for (const std::string e : {"eyeBlink_L", "eyeBlink_R"}) {
+    const EvalRow r = cc.score(e);
+    std::printf("dev_dense_id at %zu vertices, snapped landmarks: %s E_rel %.3f\n", cc.k.mesh.vertexCount(), e.c_str(), r.eRel);
+    EXPECT_LE(r.eRel, 0.14) << e;
+  }
 }
 
 // A shared case stretched 1.2x along one of its file's axes, about its

@@ -141,7 +141,8 @@ struct RegistrationParams {
   /// 0.48). A target rim vertex takes the base's rim from the same reach in
   /// the final correspondence (at 1, 1500-vertex targets' eyeBlink_R:
   /// dev_dense_id with snapped landmarks 0.263, dev_remesh_id 0.207; at 2,
-  /// 0.160 and 0.191; the other 109 bench rows within 0.0001).
+  /// 0.160 and 0.191; the other 109 bench rows within 0.0001), and so does
+  /// an opening's corner that has no side (the base's opening, either rim).
   double rimReach = 2;
   /// Weight of the target-to-base closest points in the affine fit (per
   /// target vertex, relative to the base-to-target ones after both are
