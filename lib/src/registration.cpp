@@ -555,12 +555,17 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     const auto& tri = btris[static_cast<size_t>(hit.tri)];
     return std::any_of(tri.begin(), tri.end(), [&](int v) { return bSide[static_cast<size_t>(v)] != NoSide; });
   };
-  // Where the target is much coarser than the fit, its vertex takes the
-  // fit's point straight along its own normal instead (normalShotRatio);
-  // not on a boundary, where the normal has only one side's triangles (and
-  // a rim takes the base's rim below).
+  // The closest point faces the way the target does, by the normals of the
+  // triangles the fit covers: with those closing over an eye in them, the
+  // lid vertices around it faced across the opening and took points off
+  // their lids (eyes closed over, eyeBlink_L / _R: remesh 0.099 / 0.094 ->
+  // 0.080 / 0.071, moved 0.146 / 0.149 -> 0.120 / 0.129). Where the target
+  // is much coarser than the fit, its vertex takes the fit's point straight
+  // along that normal instead (normalShotRatio); not on a boundary, where
+  // the normal has only one side's triangles (and a rim takes the base's
+  // rim below).
+  const Points covered = coveredNormals(T, ttris, baseIndex, tSide, reject);
   const bool shoot = prm.normalShotRatio > 0;
-  const Points shotNormals = shoot ? coveredNormals(T, ttris, baseIndex, tSide, reject) : Points{};
   const std::vector<double> targetEdge = shoot ? meanEdgeLengths(T, ttris) : std::vector<double>{};
   const double rimReach = prm.rimReach * reject;
   out.targetToBase.vertex.resize(m);
@@ -568,12 +573,13 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   parallelFor(m, [&](size_t k) {
     const size_t j = targetOrder[k];
     const auto r = static_cast<size_t>(rep[j]);
-    SurfaceHit h = baseIndex.closest(T[j], tSide[j], &targetNormals[r], 0.0);
+    const bool isCovered = covered[r].squaredNorm() > 0;
+    SurfaceHit h = baseIndex.closest(T[j], tSide[j], isCovered ? &covered[r] : &targetNormals[r], 0.0);
     if (h.tri < 0) h = baseIndex.closest(T[j], tSide[j]);
-    if (shoot && h.tri >= 0 && !targetIndex.boundary()[r] && shotNormals[r].squaredNorm() > 0 &&
+    if (shoot && h.tri >= 0 && !targetIndex.boundary()[r] && isCovered &&
         targetEdge[r] >= prm.normalShotRatio * meanEdgeLength(X, btris[static_cast<size_t>(h.tri)])) {
       const SurfaceHit shot =
-          baseIndex.alongNormal(T[j], shotNormals[r], kNormalShotReach * std::sqrt(h.dist2) + 1e-12, tSide[j]);
+          baseIndex.alongNormal(T[j], covered[r], kNormalShotReach * std::sqrt(h.dist2) + 1e-12, tSide[j]);
       if (shot.tri >= 0) h = shot;
     }
     if (targetIndex.boundary()[j]) {

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -234,6 +235,42 @@ TEST(IctCoarse, AVeryCoarseEyeCornerTakesTheBasesOpening) {
     const EvalRow r = cc.score(e);
     std::printf("dev_dense_id at %zu vertices, snapped landmarks: %s E_rel %.3f\n", cc.k.mesh.vertexCount(), e.c_str(), r.eRel);
     EXPECT_LE(r.eRel, 0.14) << e;
+  }
+}
+
+// dev_moved with both eye openings closed over, each rim fanned to a new
+// vertex at its centre (the bench's closed-eyes): the new vertices have no
+// truth and are not scored. The lid vertices around a closed-over eye have
+// normals half made of the triangles closing it, which face across the
+// opening; the final correspondence took the closest point facing that way
+// and gave eyeBlink_L / _R 0.146 / 0.149. It now faces by the triangles the
+// fit covers: 0.120 / 0.129.
+TEST(IctClosedEyes, TheLidsAroundAClosedOverEyeFaceTheirOwnWay) {
+  if (test::ictDir().empty()) GTEST_SKIP() << "../shared/data/ict is absent: real-face E_rel tests skipped";
+  const std::string dir = test::ictDir() + "/targets/dev_moved";
+  Mesh target = readMesh(dir + "/neutral.obj");
+  const Landmarks tl = readLandmarks(dir + "/landmarks.json", target);
+  const EvalCase full = loadEvalCase(dir);
+  EvalCase c = full;
+  const auto at = [&](int l) { return target.positions[static_cast<size_t>(tl.vertex[static_cast<size_t>(l)])]; };
+  const double faceLength =
+      (target.positions[static_cast<size_t>(tl.forehead)] - target.positions[static_cast<size_t>(tl.chin)]).norm();
+  const size_t scored = target.vertexCount();
+  for (const auto& o : {std::array<int, 2>{lm::UpperRightEyelid, lm::LowerRightEyelid},
+                        std::array<int, 2>{lm::UpperLeftEyelid, lm::LowerLeftEyelid}})
+    ASSERT_TRUE(bench::closeOpening(target, 0.5 * (at(o[0]) + at(o[1])), 0.12 * faceLength));
+  c.neutral = target.positions;
+  c.mask.resize(target.vertexCount(), 0);
+  const IctBase& b = ictBase();
+  const TransferSetup setup(b.base.neutral, b.lms, target, tl, registrationSettings());
+  for (const std::string e : {"eyeBlink_L", "eyeBlink_R"}) {
+    Points truth = full.truth(e);
+    for (size_t v = scored; v < target.vertexCount(); ++v) truth.push_back(target.positions[v]);
+    Points pred = setup.transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
+    for (size_t v = 0; v < pred.size(); ++v) pred[v] += target.positions[v];
+    const EvalRow r = scoreExpression(c, e, truth, pred);
+    std::printf("dev_moved, eyes closed over: %s E_rel %.3f\n", e.c_str(), r.eRel);
+    EXPECT_LE(r.eRel, 0.135) << e;
   }
 }
 
