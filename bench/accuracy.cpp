@@ -320,6 +320,7 @@ int main(int argc, char** argv) {
     else if (a == "--landmark-in-plane") gTuning.registration.landmarkInPlaneWeight = std::stod(v);
     else if (a == "--rim-reach") gTuning.registration.rimReach = std::stod(v);
     else if (a == "--lid-share") gTuning.registration.lidLandmarkShare = std::stod(v);
+    else if (a == "--closed-lid-share") gTuning.registration.closedLidLandmarkShare = std::stod(v);
     else if (a == "--fit-reach") gTuning.registration.fitReach = std::stod(v);
     else if (a == "--goal-normal-weight") gTuning.registration.goalNormalWeight = std::stod(v);
     else if (a == "--fit-rotation-share") gTuning.registration.fitRotationShare = std::stod(v);

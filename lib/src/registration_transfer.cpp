@@ -80,8 +80,14 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   // the eye's opening its rims carry the lids, and where one is closed over
   // a lid landmark a few mm off still drags the lid more than it places it.
   b.keyPointShares.assign(baseKeyPoints_.size(), 1.0);
-  for (int l : {lm::UpperRightEyelid, lm::LowerRightEyelid, lm::UpperLeftEyelid, lm::LowerLeftEyelid})
-    b.keyPointShares[static_cast<size_t>(l)] = settings_.registration.lidLandmarkShare;
+  for (size_t eye : {size_t{1}, size_t{2}}) {
+    const bool open = !targetRims[eye].upper.empty() && !targetRims[eye].lower.empty();
+    const double lidShare =
+        open ? settings_.registration.lidLandmarkShare : settings_.registration.closedLidLandmarkShare;
+    for (int l : eye == 1 ? std::array<int, 2>{lm::UpperRightEyelid, lm::LowerRightEyelid}
+                          : std::array<int, 2>{lm::UpperLeftEyelid, lm::LowerLeftEyelid})
+      b.keyPointShares[static_cast<size_t>(l)] = lidShare;
+  }
   const ProgressFn inner = [&](const std::string& stage, double f) {
     report(pf, stage, 0.2 + 0.8 * f);
     return true;

@@ -240,16 +240,12 @@ TEST(IctCoarse, AVeryCoarseEyeCornerTakesTheBasesOpening) {
 
 // dev_moved with both eye openings closed over, each rim fanned to a new
 // vertex at its centre (the bench's closed-eyes): the new vertices have no
-// truth and are not scored. The lid vertices around a closed-over eye have
-// normals half made of the triangles closing it, which face across the
-// opening; the final correspondence took the closest point facing that way
-// and gave eyeBlink_L / _R 0.146 / 0.149. It now faces by the triangles the
-// fit covers: 0.120 / 0.129.
-TEST(IctClosedEyes, TheLidsAroundAClosedOverEyeFaceTheirOwnWay) {
-  if (test::ictDir().empty()) GTEST_SKIP() << "../shared/data/ict is absent: real-face E_rel tests skipped";
+// truth and are not scored. With a jitter seed, its landmarks are then
+// moved as the bench's closed-eyes+noise does. eyeBlink_L, then _R.
+std::array<double, 2> closedEyesBlinks(unsigned jitterSeed) {
   const std::string dir = test::ictDir() + "/targets/dev_moved";
   Mesh target = readMesh(dir + "/neutral.obj");
-  const Landmarks tl = readLandmarks(dir + "/landmarks.json", target);
+  Landmarks tl = readLandmarks(dir + "/landmarks.json", target);
   const EvalCase full = loadEvalCase(dir);
   EvalCase c = full;
   const auto at = [&](int l) { return target.positions[static_cast<size_t>(tl.vertex[static_cast<size_t>(l)])]; };
@@ -258,20 +254,43 @@ TEST(IctClosedEyes, TheLidsAroundAClosedOverEyeFaceTheirOwnWay) {
   const size_t scored = target.vertexCount();
   for (const auto& o : {std::array<int, 2>{lm::UpperRightEyelid, lm::LowerRightEyelid},
                         std::array<int, 2>{lm::UpperLeftEyelid, lm::LowerLeftEyelid}})
-    ASSERT_TRUE(bench::closeOpening(target, 0.5 * (at(o[0]) + at(o[1])), 0.12 * faceLength));
+    EXPECT_TRUE(bench::closeOpening(target, 0.5 * (at(o[0]) + at(o[1])), 0.12 * faceLength));
+  if (jitterSeed) tl = jittered(target, tl, jitterSeed);
   c.neutral = target.positions;
   c.mask.resize(target.vertexCount(), 0);
   const IctBase& b = ictBase();
   const TransferSetup setup(b.base.neutral, b.lms, target, tl, registrationSettings());
+  std::array<double, 2> out{};
+  size_t i = 0;
   for (const std::string e : {"eyeBlink_L", "eyeBlink_R"}) {
     Points truth = full.truth(e);
     for (size_t v = scored; v < target.vertexCount(); ++v) truth.push_back(target.positions[v]);
     Points pred = setup.transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
     for (size_t v = 0; v < pred.size(); ++v) pred[v] += target.positions[v];
-    const EvalRow r = scoreExpression(c, e, truth, pred);
-    std::printf("dev_moved, eyes closed over: %s E_rel %.3f\n", e.c_str(), r.eRel);
-    EXPECT_LE(r.eRel, 0.135) << e;
+    out[i] = scoreExpression(c, e, truth, pred).eRel;
+    std::printf("dev_moved, eyes closed over, jitter seed %u: %s E_rel %.3f\n", jitterSeed, e.c_str(), out[i]);
+    ++i;
   }
+  return out;
+}
+
+// The lid vertices around a closed-over eye have normals half made of the
+// triangles closing it, which face across the opening; the final
+// correspondence took the closest point facing that way and gave
+// eyeBlink_L / _R 0.146 / 0.149. It now faces by the triangles the fit
+// covers: 0.120 / 0.126.
+TEST(IctClosedEyes, TheLidsAroundAClosedOverEyeFaceTheirOwnWay) {
+  if (test::ictDir().empty()) GTEST_SKIP() << "../shared/data/ict is absent: real-face E_rel tests skipped";
+  for (double e : closedEyesBlinks(0)) EXPECT_LE(e, 0.135);
+}
+
+// Nothing holds the lid of a closed-over eye but its landmarks and the
+// surface, so a lid landmark 3 mm off drags it: at the open eyes' share
+// (0.5) the worst of ten draws, seed 3, gave eyeBlink_L / _R 0.137 / 0.154.
+// At closedLidLandmarkShare (0.25): 0.128 / 0.123.
+TEST(IctClosedEyes, AClosedOverEyesLidLandmarksOffBy3mmDragItsLidLess) {
+  if (test::ictDir().empty()) GTEST_SKIP() << "../shared/data/ict is absent: real-face E_rel tests skipped";
+  for (double e : closedEyesBlinks(3)) EXPECT_LE(e, 0.14);
 }
 
 // A shared case stretched 1.2x along one of its file's axes, about its

@@ -114,6 +114,12 @@ struct RegistrationParams {
   /// 0.166 (remesh / dense / moved), at 0.5 0.118 / 0.109, 0.124 / 0.118 and
   /// 0.156 / 0.161.
   double lidLandmarkShare = 0.5;
+  /// The lid landmarks' share where the target's eye is closed over (a
+  /// scan, a game head): no rim there to hold the lid while a landmark a few
+  /// mm off drags it. dev_moved closed over, worst eyeBlink over ten draws
+  /// of 3 mm landmark noise: 0.154 at 0.5, 0.146 at 0.25, 0.155 at 0 (with
+  /// nothing, the lids slide on the closed surface).
+  double closedLidLandmarkShare = 0.25;
   /// Weight of a base boundary vertex pulled onto the target's boundary.
   double boundaryWeight = 5;
   /// Weight of the target-to-base closest points in the non-rigid stage,
