@@ -319,6 +319,7 @@ int main(int argc, char** argv) {
     else if (a == "--landmark-decay") gTuning.registration.landmarkDecay = std::stod(v);
     else if (a == "--landmark-in-plane") gTuning.registration.landmarkInPlaneWeight = std::stod(v);
     else if (a == "--rim-reach") gTuning.registration.rimReach = std::stod(v);
+    else if (a == "--lip-arc-share") gTuning.registration.lipArcShare = std::stod(v);
     else if (a == "--lid-share") gTuning.registration.lidLandmarkShare = std::stod(v);
     else if (a == "--closed-lid-share") gTuning.registration.closedLidLandmarkShare = std::stod(v);
     else if (a == "--fit-reach") gTuning.registration.fitReach = std::stod(v);

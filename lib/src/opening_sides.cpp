@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
 
 namespace ft {
 namespace {
@@ -80,10 +81,11 @@ int nearestLoop(const BoundaryLoops& b, const Points& x, const Vec3& p, double l
   return best;
 }
 
-// The two rims of a loop between its corners, upper first; empty when the
-// loop does not split into exactly two rims (a loop that touches itself).
-std::array<std::vector<int>, 2> rims(const BoundaryLoops& b, const std::vector<int>& loop, const Points& x,
-                                     const Vec3& up) {
+// The two rims of a loop between its corners, upper first, each in order
+// from the corner further along -across to the other; empty when the loop
+// does not split into exactly two rims (a loop that touches itself).
+OpeningRims rims(const BoundaryLoops& b, const std::vector<int>& loop, const Points& x, const Vec3& up,
+                 const Vec3& across) {
   size_t ca = 0, cb = 0;
   double far = -1;
   for (size_t i = 0; i < loop.size(); ++i)
@@ -91,7 +93,8 @@ std::array<std::vector<int>, 2> rims(const BoundaryLoops& b, const std::vector<i
       const double d = (x[static_cast<size_t>(loop[i])] - x[static_cast<size_t>(loop[j])]).squaredNorm();
       if (d > far) far = d, ca = i, cb = j;
     }
-  const int cornerA = loop[ca], cornerB = loop[cb];
+  int cornerA = loop[ca], cornerB = loop[cb];
+  if ((x[static_cast<size_t>(cornerB)] - x[static_cast<size_t>(cornerA)]).dot(across) < 0) std::swap(cornerA, cornerB);
   std::vector<std::vector<int>> parts;
   std::map<int, char> seen;
   for (int v : loop) seen[v] = (v == cornerA || v == cornerB);
@@ -111,13 +114,35 @@ std::array<std::vector<int>, 2> rims(const BoundaryLoops& b, const std::vector<i
     parts.push_back(std::move(part));
   }
   if (parts.size() != 2) return {};
+  // Each rim walked from the vertex next to corner A; a rim that does not
+  // walk through (a loop that touches itself) leaves the opening without.
+  for (auto& part : parts) {
+    const std::set<int> in(part.begin(), part.end());
+    std::vector<int> path;
+    int at = -1;
+    for (int w : b.next[static_cast<size_t>(cornerA)])
+      if (in.count(w) && (at < 0 || w < at)) at = w;
+    while (at >= 0) {
+      path.push_back(at);
+      const int from = at;
+      at = -1;
+      for (int w : b.next[static_cast<size_t>(from)])
+        if (in.count(w) && std::find(path.begin(), path.end(), w) == path.end()) at = w;
+    }
+    if (path.size() != part.size()) return {};
+    part = std::move(path);
+  }
   auto height = [&](const std::vector<int>& part) {
     double h = 0;
     for (int v : part) h += x[static_cast<size_t>(v)].dot(up);
     return h / static_cast<double>(part.size());
   };
   if (height(parts[0]) < height(parts[1])) std::swap(parts[0], parts[1]);
-  return {parts[0], parts[1]};
+  OpeningRims out;
+  out.upper = std::move(parts[0]);
+  out.lower = std::move(parts[1]);
+  out.corners = {cornerA, cornerB};
+  return out;
 }
 
 // The rims of the mouth and eye openings on the welded triangles `wt`.
@@ -131,6 +156,9 @@ std::array<OpeningRims, 3> rimsOf(const Points& x, const std::vector<std::array<
   const double faceLength = upVec.norm();
   if (!(faceLength > 0)) return out;
   const Vec3 up = upVec / faceLength;
+  // From the face's right to its left, by the eyes' landmarks.
+  const Vec3 across = at(lm::UpperLeftEyelid) + at(lm::LowerLeftEyelid) - at(lm::UpperRightEyelid) -
+                      at(lm::LowerRightEyelid);
 
   // Each opening by the midpoint of its two landmarks: the lips' centres, or
   // one eye's upper and lower lid. It must be within 12% of the face length
@@ -144,9 +172,7 @@ std::array<OpeningRims, 3> rimsOf(const Points& x, const std::vector<std::array<
     const int l = nearestLoop(b, x, 0.5 * (at(openings[o][0]) + at(openings[o][1])), 0.12 * faceLength, taken);
     if (l < 0) continue;
     taken[static_cast<size_t>(l)] = 1;
-    auto rim = rims(b, b.loops[static_cast<size_t>(l)], x, up);
-    out[o].upper = std::move(rim[0]);
-    out[o].lower = std::move(rim[1]);
+    out[o] = rims(b, b.loops[static_cast<size_t>(l)], x, up, across);
   }
   return out;
 }

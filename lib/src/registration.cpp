@@ -198,6 +198,43 @@ Vec3 leastSpreadAxis(const Points& x, const std::vector<int>& keys) {
   return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors().col(0);  // eigenvalues ascending
 }
 
+// A lip's rim from corner to corner, by its share of the rim's length: the
+// lips correspond so, where the closest point on a rim says nothing about
+// where along it a vertex belongs.
+class RimByLength {
+ public:
+  RimByLength() = default;
+  RimByLength(const Points& x, const std::vector<int>& rim, const std::array<int, 2>& corners) {
+    if (rim.empty() || corners[0] < 0 || corners[1] < 0) return;
+    path_.push_back(corners[0]);
+    path_.insert(path_.end(), rim.begin(), rim.end());
+    path_.push_back(corners[1]);
+    share_.push_back(0.0);
+    for (size_t k = 1; k < path_.size(); ++k)
+      share_.push_back(share_.back() + (x[static_cast<size_t>(path_[k])] - x[static_cast<size_t>(path_[k - 1])]).norm());
+    if (!(share_.back() > 0)) {
+      path_.clear(), share_.clear();
+      return;
+    }
+    for (double& v : share_) v /= share_.back();
+  }
+  bool empty() const { return path_.empty(); }
+  const std::vector<int>& path() const { return path_; }
+  double shareAt(size_t k) const { return share_[k]; }
+  // The point at that share of the length, at these positions.
+  Vec3 point(const Points& x, double share) const {
+    const size_t k = static_cast<size_t>(
+        std::clamp<std::ptrdiff_t>(std::lower_bound(share_.begin(), share_.end(), share) - share_.begin(), 1,
+                                   static_cast<std::ptrdiff_t>(share_.size()) - 1));
+    const double u = std::clamp((share - share_[k - 1]) / std::max(share_[k] - share_[k - 1], 1e-12), 0.0, 1.0);
+    return (1 - u) * x[static_cast<size_t>(path_[k - 1])] + u * x[static_cast<size_t>(path_[k])];
+  }
+
+ private:
+  std::vector<int> path_;
+  std::vector<double> share_;
+};
+
 }  // namespace
 
 Registration registerBaseToTarget(const RegistrationInput& bIn, const RegistrationInput& tIn,
@@ -505,6 +542,23 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     }
   };
 
+  // The lips' rims by length (lipArcShare): each base lip rim vertex's rim
+  // (0 upper, 1 lower) and its share of it, and the target's rims.
+  std::vector<signed char> lipRim(n, -1);
+  std::vector<double> lipShare(n, 0.0);
+  std::array<RimByLength, 2> targetLips;
+  if (prm.lipArcShare > 0)
+    for (size_t r = 0; r < 2; ++r) {
+      const RimByLength base(B, r == 0 ? bIn.lips.upper : bIn.lips.lower, bIn.lips.corners);
+      targetLips[r] = RimByLength(T, r == 0 ? tIn.lips.upper : tIn.lips.lower, tIn.lips.corners);
+      if (base.empty() || targetLips[r].empty()) continue;
+      for (size_t k = 1; k + 1 < base.path().size(); ++k) {
+        const auto v = static_cast<size_t>(base.path()[k]);
+        lipRim[v] = static_cast<signed char>(r);
+        lipShare[v] = base.shareAt(k);
+      }
+    }
+
   // Stage 2: a displacement per vertex under a bending stiffness that
   // loosens step by step (the loop below).
   for (int step = 0; step < steps; ++step) {
@@ -528,7 +582,11 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
         for (size_t i = 0; i < n; ++i) {
           if (!pullsBoundary(i)) continue;
           const SurfaceHit h = targetBoundary.closest(T, X[i], bSide[i]);
-          const Vec3 goal = h.tri >= 0 && h.dist2 <= rimReach * rimReach ? h.point : X[i];
+          const bool near = h.tri >= 0 && h.dist2 <= rimReach * rimReach;
+          Vec3 goal = near ? h.point : X[i];
+          if (near && lipRim[i] >= 0)
+            goal = (1 - prm.lipArcShare) * goal +
+                   prm.lipArcShare * targetLips[static_cast<size_t>(lipRim[i])].point(T, lipShare[i]);
           rhs.row(static_cast<Eigen::Index>(i)) += prm.boundaryWeight * (goal - B0[i]).transpose();
         }
       const Eigen::MatrixXd U = solver.solve(rhs);

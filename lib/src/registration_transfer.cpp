@@ -64,6 +64,8 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   t.sides = sides(targetCommon_, targetFace, targetPieces, targetRims, targetKeyPoints_);
   t.keyPoints = targetKeyPoints_;
   dropOneSidedSeams(b.sides, t.sides);
+  b.lips = baseRims[0];
+  t.lips = targetRims[0];
   // The fit area, by the geodesic distance to the nearest landmark that the
   // regions already hold.
   auto fitArea = [&](const Points& x, const Regions& regions, const std::vector<int>& keys) {

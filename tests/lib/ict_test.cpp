@@ -172,6 +172,18 @@ struct CoarseCase {
   }
 };
 
+// The lips' rims correspond by their length from corner to corner
+// (lipArcShare): the closest point on a rim left the fit free to slide along
+// the lips wherever the landmarks dragged it. dev_moved with its landmarks
+// 3 mm off (draw 3) scored pooled E_rel 0.0344 by closest points alone, and
+// 0.0304 by length (0.0294 without noise).
+TEST(IctLips, TheLipsHoldByTheirLengthWhenTheLandmarksAreOff) {
+  if (test::ictDir().empty()) GTEST_SKIP() << "../shared/data/ict is absent: real-face E_rel tests skipped";
+  const double noisy = runCase("dev_moved", registrationSettings(), 3).pooled.eRel;
+  std::printf("dev_moved, landmarks off by 3 mm (draw 3): pooled E_rel %.4f\n", noisy);
+  EXPECT_LT(noisy, 0.032);
+}
+
 TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTarget) {
   const CoarseCase cc(GetParam().name, 3000, true);
   ASSERT_LE(cc.k.mesh.vertexCount(), 3010u);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <set>
 #include <cmath>
 
 using namespace ft;
@@ -97,6 +98,35 @@ TEST(OpeningSides, TheMouthsRimsGetOppositeSidesUpToTheReach) {
   for (size_t v = static_cast<size_t>((nx + 1) * (ny + 1)); v < m.vertexCount(); ++v) EXPECT_EQ(s[v], LowerLipSide) << v;
   // The sheet has no eye openings: its outer border is too far from the lids.
   EXPECT_EQ(std::count(s.begin(), s.end(), UpperRightLidSide) + std::count(s.begin(), s.end(), LowerLeftLidSide), 0);
+}
+
+TEST(OpeningSides, EachRimRunsAlongTheBoundaryFromTheFacesRightCorner) {
+  Landmarks l;
+  const Mesh m = test::slitFace(30, 36, &l);
+  const Triangulation t = triangulate(m);
+  const OpeningRims mouth = openingRims(m.positions, t.tris, identity(m.vertexCount()), keyPoints(l))[0];
+  ASSERT_FALSE(mouth.upper.empty());
+  ASSERT_FALSE(mouth.lower.empty());
+  ASSERT_GE(mouth.corners[0], 0);
+  ASSERT_GE(mouth.corners[1], 0);
+  std::set<std::pair<int, int>> edges;
+  for (const auto& tri : t.tris)
+    for (int k = 0; k < 3; ++k) {
+      const int a = tri[static_cast<size_t>(k)], b = tri[static_cast<size_t>((k + 1) % 3)];
+      edges.insert({std::min(a, b), std::max(a, b)});
+    }
+  for (const std::vector<int>& rim : {mouth.upper, mouth.lower}) {
+    std::vector<int> path{mouth.corners[0]};
+    path.insert(path.end(), rim.begin(), rim.end());
+    path.push_back(mouth.corners[1]);
+    for (size_t k = 1; k < path.size(); ++k)
+      EXPECT_TRUE(edges.count({std::min(path[k - 1], path[k]), std::max(path[k - 1], path[k])}))
+          << "no edge between the rim's " << k - 1 << "th and " << k << "th vertex";
+  }
+  const auto at = [&](int v) { return m.positions[static_cast<size_t>(v)]; };
+  const auto lm = [&](int k) { return at(l.vertex[static_cast<size_t>(k)]); };
+  const Vec3 rightToLeft = lm(lm::UpperLeftEyelid) - lm(lm::UpperRightEyelid);
+  EXPECT_GT((at(mouth.corners[1]) - at(mouth.corners[0])).dot(rightToLeft), 0);
 }
 
 TEST(OpeningSides, MovingTheLandmarksChangesNothing) {

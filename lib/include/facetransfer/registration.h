@@ -37,10 +37,13 @@ std::vector<signed char> openingSides(const Points& positions, const std::vector
                                       double reach);
 
 /// The rims of one opening: its boundary vertices between the loop's two
-/// corners (not included), the upper rim and the lower. Both are empty for
-/// an opening the face does not have (closed over by triangles).
+/// corners (not included), the upper rim and the lower, each in order along
+/// the boundary from corners[0] (on the face's right) to corners[1]. Both
+/// are empty, and the corners -1, for an opening the face does not have
+/// (closed over by triangles).
 struct OpeningRims {
   std::vector<int> upper, lower;
+  std::array<int, 2> corners{-1, -1};
 };
 
 /// The rims of the mouth, the right eye and the left eye, in that order,
@@ -150,6 +153,17 @@ struct RegistrationParams {
   /// 0.160 and 0.191; the other 109 bench rows within 0.0001), and so does
   /// an opening's corner that has no side (the base's opening, either rim).
   double rimReach = 2;
+  /// Share of a base lip rim vertex's rim pull that goes to the target's
+  /// lip at the same share of the rim's length from corner to corner (the
+  /// rest to its closest point on the target's rim). The mouth's corners are
+  /// its loop's two points farthest apart on every mesh, and the closest
+  /// point alone leaves the fit free to slide along the lips. ICT cases,
+  /// pooled E_rel at 0 / 1: 0.0276 / 0.0283, 0.0375 / 0.0376, 0.0310 /
+  /// 0.0294, the worst noise rise 0.0040 / 0.0025, 0.0084 / 0.0081, 0.0034
+  /// / 0.0010. The eyes keep the closest point: their corners are not as
+  /// clear (dev_remesh_id's left eye's farthest rim vertex truly lies 1.2 mm
+  /// along the lid), and by length its eyeBlink_L went 0.061 -> 0.070.
+  double lipArcShare = 1;
   /// Weight of the target-to-base closest points in the affine fit (per
   /// target vertex, relative to the base-to-target ones after both are
   /// normalized by vertex count).
@@ -231,6 +245,8 @@ struct RegistrationInput {
   /// alone, target vertices outside pull on nothing; every target vertex
   /// still gets a correspondence.
   std::vector<char> fit;
+  /// The mouth's rims (openingRims), for lipArcShare; empty: none.
+  OpeningRims lips;
 };
 
 struct Registration {
