@@ -111,17 +111,18 @@ struct RegistrationParams {
   /// so a lid landmark adds little where it is right and drags the lid where
   /// it is a few mm off: at 0.5 the worst eyeBlink over ten draws of 3 mm
   /// landmark noise fell from 0.150 to 0.141 (ICT cases), at 1.0 the plain
-  /// cases' blinks are 0.004 to 0.006 better on dev_remesh_id. With the
-  /// eyes closed over (no rims) it holds too: the bench's closed-eyes
-  /// eyeBlink_L / _R at 1.0 were 0.127 / 0.115, 0.125 / 0.118 and 0.157 /
-  /// 0.166 (remesh / dense / moved), at 0.5 0.118 / 0.109, 0.124 / 0.118 and
-  /// 0.156 / 0.161.
+  /// cases' blinks are 0.004 to 0.006 better on dev_remesh_id. An eye the
+  /// target has closed over takes closedLidLandmarkShare instead.
   double lidLandmarkShare = 0.5;
   /// The lid landmarks' share where the target's eye is closed over (a
   /// scan, a game head): no rim there to hold the lid while a landmark a few
-  /// mm off drags it. dev_moved closed over, worst eyeBlink over ten draws
-  /// of 3 mm landmark noise: 0.154 at 0.5, 0.146 at 0.25, 0.155 at 0 (with
-  /// nothing, the lids slide on the closed surface).
+  /// mm off drags it. Closed-eyes cases, worst eyeBlink over ten draws of
+  /// 3 mm landmark noise (remesh / dense / moved): 0.133 / 0.134 / 0.154 at
+  /// 0.5, 0.111 / 0.130 / 0.147 at 0.25, 0.096 / 0.143 / 0.155 at 0 (with
+  /// nothing, the lids slide on the closed surface). At 1.0 the clean
+  /// closed-eyes blinks were 0.127 / 0.115, 0.125 / 0.118, 0.157 / 0.166
+  /// (before the covered normals; at 0.5 then 0.118 / 0.109, 0.124 / 0.118,
+  /// 0.156 / 0.161).
   double closedLidLandmarkShare = 0.25;
   /// Weight of a base boundary vertex pulled onto the target's boundary.
   double boundaryWeight = 5;
