@@ -27,6 +27,8 @@ Vec3 warp(const Vec3& p) {
 }
 
 struct SlitPair {
+  SlitPair() = default;
+  SlitPair(int targetX, int targetY) : tx(targetX), ty(targetY) {}
   int nx = 30, ny = 36, tx = 23, ty = 27;
   Landmarks bl, tl;
   Mesh base = test::slitFace(nx, ny, &bl);
@@ -275,6 +277,33 @@ TEST(Registration, RecoversTheTrueCorrespondenceBetterThanRegionMatching) {
   // landmarks pin it along the surface; the warp moves points by up to 0.05.
   EXPECT_LT(r, 0.03);
   EXPECT_LT(r, 0.8 * v) << "registration " << r << ", region matching " << v;
+}
+
+// The slit's lips are its mouth's rims. On a 20 x 24 target grid the slit's
+// corners fall where the base's do (x 0.3 and 0.7, y 0.4); the warp bends
+// and lengthens the target's lips, and each lip point keeps its share of
+// the length between the corners.
+TEST(Registration, TheLipsCorrespondByTheirLength) {
+  const SlitPair p(20, 24);
+  auto lipError = [&](double arcShare) {
+    Settings s = registration();
+    s.registration.lipArcShare = arcShare;
+    const TransferSetup setup(p.base, p.bl, p.target, p.tl, s);
+    const Correspondence& c = setup.correspondence();
+    const auto up = SlitPair::upperLip(p.target, p.tx, p.ty), low = SlitPair::lowerLip(p.target, p.tx, p.ty);
+    double sum = 0;
+    int count = 0;
+    for (size_t v = 0; v < c.size(); ++v) {
+      if (!up[v] && !low[v]) continue;
+      Vec3 q = Vec3::Zero();
+      for (int k = 0; k < 3; ++k) q += c.weight[v][k] * p.base.positions[static_cast<size_t>(c.vertex[v][k])];
+      sum += (q - p.flatTarget.positions[v]).norm(), ++count;
+    }
+    return sum / count;
+  };
+  const double byLength = lipError(1.0), byClosest = lipError(0.0);
+  std::printf("lip vertices' mean correspondence error: by length %.5f, by closest point %.5f\n", byLength, byClosest);
+  EXPECT_LT(byLength, 0.5 * byClosest);
 }
 
 TEST(Registration, NeverMatchesALipToTheOtherLip) {
