@@ -117,19 +117,20 @@ OpeningRims rims(const BoundaryLoops& b, const std::vector<int>& loop, const Poi
   // Each rim walked from the vertex next to corner A; a rim that does not
   // walk through (a loop that touches itself) leaves the opening without.
   for (auto& part : parts) {
-    const std::set<int> in(part.begin(), part.end());
+    std::set<int> left(part.begin(), part.end());  // not walked yet
     std::vector<int> path;
     int at = -1;
     for (int w : b.next[static_cast<size_t>(cornerA)])
-      if (in.count(w) && (at < 0 || w < at)) at = w;
+      if (left.count(w) && (at < 0 || w < at)) at = w;
     while (at >= 0) {
       path.push_back(at);
+      left.erase(at);
       const int from = at;
       at = -1;
       for (int w : b.next[static_cast<size_t>(from)])
-        if (in.count(w) && std::find(path.begin(), path.end(), w) == path.end()) at = w;
+        if (left.count(w)) at = w;
     }
-    if (path.size() != part.size()) return {};
+    if (!left.empty()) return {};
     part = std::move(path);
   }
   auto height = [&](const std::vector<int>& part) {

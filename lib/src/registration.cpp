@@ -203,7 +203,6 @@ Vec3 leastSpreadAxis(const Points& x, const std::vector<int>& keys) {
 // where along it a vertex belongs.
 class RimByLength {
  public:
-  RimByLength() = default;
   RimByLength(const Points& x, const std::vector<int>& rim, const std::array<int, 2>& corners) {
     if (rim.empty() || corners[0] < 0 || corners[1] < 0) return;
     path_.push_back(corners[0]);
@@ -542,20 +541,20 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     }
   };
 
-  // The lips' rims by length (lipArcShare): each base lip rim vertex's rim
-  // (0 upper, 1 lower) and its share of it, and the target's rims.
-  std::vector<signed char> lipRim(n, -1);
-  std::vector<double> lipShare(n, 0.0);
-  std::array<RimByLength, 2> targetLips;
+  // The lips' rims by length (lipArcShare): each base lip rim vertex's point
+  // of the target's lip at its own share of the base's. The target does not
+  // move, so the points hold for the whole stage.
+  std::vector<char> hasLipGoal(n, 0);
+  Points lipGoal(n, Vec3::Zero());
   if (prm.lipArcShare > 0)
     for (size_t r = 0; r < 2; ++r) {
       const RimByLength base(B, r == 0 ? bIn.lips.upper : bIn.lips.lower, bIn.lips.corners);
-      targetLips[r] = RimByLength(T, r == 0 ? tIn.lips.upper : tIn.lips.lower, tIn.lips.corners);
-      if (base.empty() || targetLips[r].empty()) continue;
+      const RimByLength target(T, r == 0 ? tIn.lips.upper : tIn.lips.lower, tIn.lips.corners);
+      if (base.empty() || target.empty()) continue;
       for (size_t k = 1; k + 1 < base.path().size(); ++k) {
         const auto v = static_cast<size_t>(base.path()[k]);
-        lipRim[v] = static_cast<signed char>(r);
-        lipShare[v] = base.shareAt(k);
+        hasLipGoal[v] = 1;
+        lipGoal[v] = target.point(T, base.shareAt(k));
       }
     }
 
@@ -584,9 +583,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
           const SurfaceHit h = targetBoundary.closest(T, X[i], bSide[i]);
           const bool near = h.tri >= 0 && h.dist2 <= rimReach * rimReach;
           Vec3 goal = near ? h.point : X[i];
-          if (near && lipRim[i] >= 0)
-            goal = (1 - prm.lipArcShare) * goal +
-                   prm.lipArcShare * targetLips[static_cast<size_t>(lipRim[i])].point(T, lipShare[i]);
+          if (near && hasLipGoal[i]) goal = (1 - prm.lipArcShare) * goal + prm.lipArcShare * lipGoal[i];
           rhs.row(static_cast<Eigen::Index>(i)) += prm.boundaryWeight * (goal - B0[i]).transpose();
         }
       const Eigen::MatrixXd U = solver.solve(rhs);
