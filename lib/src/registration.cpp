@@ -18,6 +18,8 @@
 // beta decays with it, so the landmarks only start the fit. Each target
 // vertex then takes the fit's closest point, or on a target much coarser
 // than the base the fit's point along the vertex's normal.
+// Stage 3 reads the target's stretch: stage 1's map again, from where the
+// fit lies, with the landmarks all but left out (stretchReadIterations).
 #include "facetransfer/registration.h"
 
 #include "facetransfer/error.h"
@@ -197,6 +199,10 @@ Vec3 leastSpreadAxis(const Points& x, const std::vector<int>& keys) {
   }
   return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors().col(0);  // eigenvalues ascending
 }
+
+// The key points' weight while stage 3 reads the stretch, against 1 per
+// surface match (stage 1 ends at landmarkInPlaneWeight, 1000).
+constexpr double kStretchReadKeyWeight = 1;
 
 // A lip's rim from corner to corner, by its share of the rim's length: the
 // lips correspond so, where the closest point on a rim says nothing about
@@ -438,12 +444,10 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   const Vec3 depth = leastSpreadAxis(B, bIn.keyPoints);
   const Eigen::Matrix3d depthPart = depth * depth.transpose();
   const Eigen::Matrix3d acrossPart = Eigen::Matrix3d::Identity() - depthPart;
-  Eigen::Matrix3d affineLinear = Eigen::Matrix3d::Identity();
-  for (int it = 0; it < prm.affineIterations; ++it) {
-    // The landmarks lead at first (their affine fit meets a stretched face
-    // that closest points alone would slide past) and hand over to the surfaces.
-    const double lead = prm.affineIterations > 1 ? 1.0 - double(it) / (prm.affineIterations - 1) : 0.0;
-    const double landmarkWeight = prm.landmarkWeight * std::pow(100.0, lead);
+  // One step of the affine map from the current matches, with the key
+  // points weighing `across` along the face and `inDepth` across it; the
+  // fit X becomes the base under the new map.
+  auto affineStep = [&](double across, double inDepth) {
     findMatches(true);
     AffineSystem sys;
     auto hom = [](const Vec3& p) { return Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0); };
@@ -456,15 +460,20 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
         const auto& l = th[j].bary;
         sys.addPlane(hom(l[0] * B[t[0]] + l[1] * B[t[1]] + l[2] * B[t[2]]), T[j], targetNormals[j], targetWeight);
       }
-    for (size_t k = 0; k < bIn.keyPoints.size(); ++k) {
-      const Eigen::Matrix3d W =
-          share[k] * (std::max(landmarkWeight, prm.landmarkInPlaneWeight) * acrossPart + landmarkWeight * depthPart);
-      sys.addPoint(hom(B[static_cast<size_t>(bIn.keyPoints[k])]), T[static_cast<size_t>(tIn.keyPoints[k])], W);
-    }
+    for (size_t k = 0; k < bIn.keyPoints.size(); ++k)
+      sys.addPoint(hom(B[static_cast<size_t>(bIn.keyPoints[k])]), T[static_cast<size_t>(tIn.keyPoints[k])],
+                   share[k] * (across * acrossPart + inDepth * depthPart));
     const Eigen::Matrix<double, 4, 3> A = sys.solve();  // x' = A^T [x; 1]
-    affineLinear = A.topRows<3>().transpose();
-    const Vec3 shift = A.row(3).transpose();
-    for (size_t i = 0; i < n; ++i) X[i] = affineLinear * B[i] + shift;
+    AffineMap map{A.topRows<3>().transpose(), A.row(3).transpose()};
+    for (size_t i = 0; i < n; ++i) X[i] = map.linear * B[i] + map.shift;
+    return map;
+  };
+  for (int it = 0; it < prm.affineIterations; ++it) {
+    // The landmarks lead at first (their affine fit meets a stretched face
+    // that closest points alone would slide past) and hand over to the surfaces.
+    const double lead = prm.affineIterations > 1 ? 1.0 - double(it) / (prm.affineIterations - 1) : 0.0;
+    const double landmarkWeight = prm.landmarkWeight * std::pow(100.0, lead);
+    affineStep(std::max(landmarkWeight, prm.landmarkInPlaneWeight), landmarkWeight);
     report(progress, "registration", 0.2 * (it + 1) / prm.affineIterations);
   }
   const Points B0 = X;  // the affinely aligned base: rest of the non-rigid stage
@@ -644,8 +653,24 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     out.targetToBase.vertex[j] = btris[static_cast<size_t>(h.tri)];
     out.targetToBase.weight[j] = h.bary;
   }, 512);
-  out.linear = affineFit(B0, X, bOk).linear * affineLinear;
-  out.fittedBase = std::move(X);
+  out.fittedBase = X;
+
+  // Stage 3: the target's stretch, read by the surfaces. Stage 1 ends with
+  // the landmarks leading along the face, so its map is as long and wide as
+  // they are. On ICT faces stretched 1.2x in y, with the landmarks as given
+  // and moved 3 mm in ten draws, the motion's y scale was 1.166 to 1.181
+  // (dev_dense_id) and 1.277 to 1.289 (dev_remesh_id, whose proportions
+  // the landmarks read as more stretch). Started from the map that best
+  // lays the base onto its fit, the surfaces alone settle within a few
+  // steps, and the landmarks barely move what they read: 1.166 to 1.168
+  // and 1.229 to 1.232. The key points keep a token weight so that a
+  // surface with too little relief to fix its own length still gets a map.
+  AffineMap stretchMap = affineFit(B, X, bOk);
+  if (prm.stretchReadIterations > 0) {
+    for (size_t i = 0; i < n; ++i) X[i] = stretchMap.linear * B[i] + stretchMap.shift;
+    for (int it = 0; it < prm.stretchReadIterations; ++it) stretchMap = affineStep(kStretchReadKeyWeight, kStretchReadKeyWeight);
+  }
+  out.linear = stretchMap.linear;
   report(progress, "registration", 1.0);
   return out;
 }

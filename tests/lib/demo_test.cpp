@@ -9,6 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
 using namespace ft;
 
 namespace {
@@ -85,4 +89,53 @@ TEST(Demo, FastMarchingRegionsAgreeWithExactGeodesics) {
   }
   EXPECT_GE(double(same) / m.vertexCount(), 0.99);
   EXPECT_LT(maxRel, 0.05);  // fast marching never strays far from the exact distance
+}
+
+// The demo head stretched 1.2x along y, with its landmarks drawn in
+// towards the face's middle as a hurried artist might place them (their
+// heights 8% too close together): the motion must still stretch by 1.2.
+// The landmarks lead the affine stage along the face, so the fit's own map
+// is only as long as they are; the stretch is read by the surfaces instead.
+// Measured x1.187 so, x1.127 by the fit's map.
+TEST(Demo, AStretchedHeadWithItsLandmarksDrawnInGetsTheWholeStretch) {
+  const BaseModel& b = demoBase();
+  const Landmarks bl = readLandmarks(demo() + "/base/landmarks.json", b.neutral);
+  Mesh target = b.neutral;
+  for (Vec3& p : target.positions) p.y() *= 1.2;
+  std::vector<int> keys(bl.vertex.begin(), bl.vertex.end());
+  keys.push_back(bl.forehead);
+  keys.push_back(bl.chin);
+  double middle = 0;
+  for (int k : keys) middle += target.positions[static_cast<size_t>(k)].y() / static_cast<double>(keys.size());
+  // Each key point to the vertex nearest its spot 8% nearer the middle, on
+  // the near side of the head (the closest in x and z among those at its
+  // new height).
+  auto drawnIn = [&](int v) {
+    const Vec3 p = target.positions[static_cast<size_t>(v)];
+    const Vec3 goal(p.x(), middle + 0.92 * (p.y() - middle), p.z());
+    int best = v;
+    for (size_t u = 0; u < target.vertexCount(); ++u)
+      if ((target.positions[u] - goal).squaredNorm() < (target.positions[static_cast<size_t>(best)] - goal).squaredNorm())
+        best = static_cast<int>(u);
+    return best;
+  };
+  Landmarks tl = bl;
+  for (int& v : tl.vertex) v = drawnIn(v);
+  tl.forehead = drawnIn(tl.forehead);
+  tl.chin = drawnIn(tl.chin);
+
+  auto upwardScale = [&](int readIterations) {
+    Settings s;
+    s.registration.stretchReadIterations = readIterations;
+    const TransferSetup setup(b.neutral, bl, target, tl, s);
+    const Points moved = setup.transferDisplacement(Points(b.neutral.vertexCount(), Vec3(0, 0.01, 0)));
+    std::vector<double> y;
+    for (const Vec3& d : moved) y.push_back(d.y() / 0.01);
+    std::nth_element(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(y.size() / 2), y.end());
+    return y[y.size() / 2];
+  };
+  const double surfaces = upwardScale(6), fitsMap = upwardScale(0);
+  std::printf("upward motion x%.3f read by the surfaces, x%.3f by the fit's map\n", surfaces, fitsMap);
+  EXPECT_NEAR(surfaces, 1.2, 0.03);
+  EXPECT_LT(std::abs(surfaces - 1.2), 0.5 * std::abs(fitsMap - 1.2));
 }

@@ -84,6 +84,11 @@ std::array<LidMiddle, 2> lidsAcross(const Points& positions, const std::array<Op
 struct RegistrationParams {
   /// Iterations of the first, global affine fit.
   int affineIterations = 8;
+  /// Iterations of the last one, which reads the target's stretch by the
+  /// surfaces alone (registration.cpp, stage 3); 0: the stretch is the map
+  /// that best lays the base onto its fit, as long and wide as the
+  /// landmarks. They settle within 4.
+  int stretchReadIterations = 6;
   /// Bending stiffness relative to one data point, from stiff (the affine fit
   /// barely bends) to loose (follows the target), in geometric steps.
   double stiffnessStart = 6000, stiffnessEnd = 1200;
@@ -191,8 +196,10 @@ struct RegistrationParams {
   /// (remesh/dense/moved): 0.056/0.056/0.051 -> 0.052/0.044/0.038; a head
   /// turned 35 degrees, then stretched 0.054/0.062/0.054 -> 0.048/0.042/0.039;
   /// deeper, then turned (the face's axes) 0.034/0.052/0.039 ->
-  /// 0.033/0.054/0.039. 0: off.
-  double stretchSnapDeg = 15;
+  /// 0.033/0.054/0.039. Read by the surfaces (stretchReadIterations),
+  /// dev_dense_id's stretch turned with its head lies 16 degrees off the
+  /// file's y, its own profile read as shear: 20 takes it. 0: off.
+  double stretchSnapDeg = 20;
   /// Closest points whose normals differ by more than this are ignored.
   double maxNormalAngleDeg = 60;
   /// In the non-rigid stage a base vertex's goal is a target vertex: the
@@ -253,9 +260,10 @@ struct RegistrationInput {
 struct Registration {
   Points fittedBase;             ///< base vertices after the fit (common frame)
   Correspondence targetToBase;   ///< every target vertex on the (undeformed) base surface
-  /// Linear part of the least-squares affine map of the base onto its fit
-  /// (over the matched vertices): how the target is stretched relative to
-  /// the base, beyond the landmarks' similarity.
+  /// Linear part of the affine map that best lays the base onto the target's
+  /// surface, the landmarks all but left out (stretchReadIterations): how
+  /// the target is stretched relative to the base, beyond the landmarks'
+  /// similarity.
   Eigen::Matrix3d linear = Eigen::Matrix3d::Identity();
 };
 
