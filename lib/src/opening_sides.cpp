@@ -213,6 +213,25 @@ std::array<OpeningRims, 3> openingRims(const Points& x, const std::vector<std::a
   return rimsOf(x, welded(tris, representative), keyPoints);
 }
 
+std::optional<Vec3> openingCentre(const Points& x, const OpeningRims& o) {
+  if (o.upper.empty() || o.lower.empty() || o.corners[0] < 0 || o.corners[1] < 0) return std::nullopt;
+  std::vector<int> loop{o.corners[0]};
+  loop.insert(loop.end(), o.upper.begin(), o.upper.end());
+  loop.push_back(o.corners[1]);
+  loop.insert(loop.end(), o.lower.rbegin(), o.lower.rend());
+  Vec3 sum = Vec3::Zero();
+  double length = 0;
+  for (size_t k = 0; k < loop.size(); ++k) {
+    const Vec3& a = x[static_cast<size_t>(loop[k])];
+    const Vec3& b = x[static_cast<size_t>(loop[(k + 1) % loop.size()])];
+    const double l = (b - a).norm();
+    sum += 0.5 * l * (a + b);
+    length += l;
+  }
+  if (!(length > 0)) return std::nullopt;
+  return sum / length;
+}
+
 std::vector<signed char> openingSides(const Points& x, const std::vector<std::array<int, 3>>& tris,
                                       const std::vector<int>& representative, const std::array<OpeningRims, 3>& rims,
                                       double reach) {

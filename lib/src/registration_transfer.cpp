@@ -115,7 +115,9 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   const Eigen::Matrix3d realStretch =
       shapeAwareMotion(stretch, settings_.registration.motionDeadZone, settings_.registration.motionFullAt);
   motionStretch_ = realStretch;
-  const Eigen::Matrix3d turn = keyPointTurn(realStretch, settings_.registration.fitRotationShare);
+  const Eigen::Matrix3d keyTurn = keyPointTurn(realStretch, settings_.registration.fitRotationShare);
+  const Eigen::Matrix3d turn =
+      eyeLineTurn(baseRims, targetRims, keyTurn * stretch, settings_.registration.eyeLineShare) * keyTurn;
   switch (settings_.motionScale) {
     case MotionScale::Similarity: break;
     case MotionScale::Affine: baseToTarget_ = baseToTarget_ * turn * stretch; break;
@@ -152,6 +154,16 @@ Eigen::Matrix3d TransferSetup::keyPointTurn(const Eigen::Matrix3d& stretch, doub
   const Eigen::Matrix3d landmarks = kabschRotation(base, target);
   const Eigen::AngleAxisd rest(landmarks.transpose() * kabschRotation(base, fitted));
   return landmarks * Eigen::AngleAxisd(share * rest.angle(), rest.axis()).toRotationMatrix();
+}
+
+Eigen::Matrix3d TransferSetup::eyeLineTurn(const std::array<OpeningRims, 3>& baseRims,
+                                           const std::array<OpeningRims, 3>& targetRims, const Eigen::Matrix3d& motion,
+                                           double share) const {
+  const auto baseRight = openingCentre(baseCommon_, baseRims[1]), baseLeft = openingCentre(baseCommon_, baseRims[2]);
+  const auto right = openingCentre(targetCommon_, targetRims[1]), left = openingCentre(targetCommon_, targetRims[2]);
+  if (share <= 0 || !baseRight || !baseLeft || !right || !left) return Eigen::Matrix3d::Identity();
+  const Eigen::AngleAxisd rest(Eigen::Quaterniond::FromTwoVectors(motion * (*baseLeft - *baseRight), *left - *right));
+  return Eigen::AngleAxisd(share * rest.angle(), rest.axis()).toRotationMatrix();
 }
 
 void TransferSetup::carryPieces(const PieceSplit& basePieces, const PieceSplit& targetPieces, const Triangulation& bt,

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 using namespace ft;
 
@@ -91,51 +92,81 @@ TEST(Demo, FastMarchingRegionsAgreeWithExactGeodesics) {
   EXPECT_LT(maxRel, 0.05);  // fast marching never strays far from the exact distance
 }
 
+// Each landmark and scale point of `l` moved to the vertex of `m` nearest
+// where `move` takes it: landmarks placed off in one consistent way.
+Landmarks landmarksMoved(const Mesh& m, const Landmarks& l, const std::function<Vec3(const Vec3&)>& move) {
+  auto nearest = [&](int v) {
+    const Vec3 goal = move(m.positions[static_cast<size_t>(v)]);
+    int best = v;
+    for (size_t u = 0; u < m.vertexCount(); ++u)
+      if ((m.positions[u] - goal).squaredNorm() < (m.positions[static_cast<size_t>(best)] - goal).squaredNorm())
+        best = static_cast<int>(u);
+    return best;
+  };
+  Landmarks out = l;
+  for (int& v : out.vertex) v = nearest(v);
+  out.forehead = nearest(out.forehead);
+  out.chin = nearest(out.chin);
+  return out;
+}
+
+// The median of one component of a uniform base motion carried onto the
+// target, per unit of the motion.
+double carried(const TransferSetup& setup, size_t baseVertices, const Vec3& motion, int component) {
+  const Points moved = setup.transferDisplacement(Points(baseVertices, motion));
+  std::vector<double> c;
+  for (const Vec3& d : moved) c.push_back(d[component] / motion.norm());
+  std::nth_element(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(c.size() / 2), c.end());
+  return c[c.size() / 2];
+}
+
 // The demo head stretched 1.2x along y, with its landmarks drawn in
 // towards the face's middle as a hurried artist might place them (their
 // heights 8% too close together): the motion must still stretch by 1.2.
 // The landmarks lead the affine stage along the face, so the fit's own map
 // is only as long as they are; the stretch is read by the surfaces instead.
-// Measured x1.187 so, x1.127 by the fit's map.
+// Measured x1.188 so, x1.131 by the fit's map.
 TEST(Demo, AStretchedHeadWithItsLandmarksDrawnInGetsTheWholeStretch) {
   const BaseModel& b = demoBase();
   const Landmarks bl = readLandmarks(demo() + "/base/landmarks.json", b.neutral);
   Mesh target = b.neutral;
   for (Vec3& p : target.positions) p.y() *= 1.2;
-  std::vector<int> keys(bl.vertex.begin(), bl.vertex.end());
-  keys.push_back(bl.forehead);
-  keys.push_back(bl.chin);
   double middle = 0;
-  for (int k : keys) middle += target.positions[static_cast<size_t>(k)].y() / static_cast<double>(keys.size());
-  // Each key point to the vertex nearest its spot 8% nearer the middle, on
-  // the near side of the head (the closest in x and z among those at its
-  // new height).
-  auto drawnIn = [&](int v) {
-    const Vec3 p = target.positions[static_cast<size_t>(v)];
-    const Vec3 goal(p.x(), middle + 0.92 * (p.y() - middle), p.z());
-    int best = v;
-    for (size_t u = 0; u < target.vertexCount(); ++u)
-      if ((target.positions[u] - goal).squaredNorm() < (target.positions[static_cast<size_t>(best)] - goal).squaredNorm())
-        best = static_cast<int>(u);
-    return best;
-  };
-  Landmarks tl = bl;
-  for (int& v : tl.vertex) v = drawnIn(v);
-  tl.forehead = drawnIn(tl.forehead);
-  tl.chin = drawnIn(tl.chin);
-
-  auto upwardScale = [&](int readIterations) {
+  for (int k : bl.vertex) middle += target.positions[static_cast<size_t>(k)].y() / static_cast<double>(bl.vertex.size());
+  const Landmarks tl =
+      landmarksMoved(target, bl, [&](const Vec3& p) { return Vec3(p.x(), middle + 0.92 * (p.y() - middle), p.z()); });
+  auto upward = [&](int readIterations) {
     Settings s;
     s.registration.stretchReadIterations = readIterations;
-    const TransferSetup setup(b.neutral, bl, target, tl, s);
-    const Points moved = setup.transferDisplacement(Points(b.neutral.vertexCount(), Vec3(0, 0.01, 0)));
-    std::vector<double> y;
-    for (const Vec3& d : moved) y.push_back(d.y() / 0.01);
-    std::nth_element(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(y.size() / 2), y.end());
-    return y[y.size() / 2];
+    return carried(TransferSetup(b.neutral, bl, target, tl, s), b.neutral.vertexCount(), Vec3(0, 0.01, 0), 1);
   };
-  const double surfaces = upwardScale(6), fitsMap = upwardScale(0);
+  const double surfaces = upward(6), fitsMap = upward(0);
   std::printf("upward motion x%.3f read by the surfaces, x%.3f by the fit's map\n", surfaces, fitsMap);
   EXPECT_NEAR(surfaces, 1.2, 0.03);
   EXPECT_LT(std::abs(surfaces - 1.2), 0.5 * std::abs(fitsMap - 1.2));
+}
+
+// The demo head as its own target, its landmarks each moved to the vertex
+// nearest their spot turned 3 degrees about the face's depth axis, as a
+// tilted reference picture might place them: the landmarks then read a
+// roll the head does not have, and a sideways motion tips up or down. The
+// line between the eye openings' centres does not depend on them and
+// takes eyeLineShare of that roll back (tipped 0.0471 per unit without,
+// 0.0214 with).
+TEST(Demo, TheEyesLineTakesBackARollTheLandmarksReadWrongly) {
+  const BaseModel& b = demoBase();
+  const Landmarks bl = readLandmarks(demo() + "/base/landmarks.json", b.neutral);
+  Vec3 centre = Vec3::Zero();
+  for (int k : bl.vertex) centre += b.neutral.positions[static_cast<size_t>(k)] / static_cast<double>(bl.vertex.size());
+  const Eigen::Matrix3d roll = Eigen::AngleAxisd(3 * M_PI / 180, Vec3::UnitZ()).toRotationMatrix();
+  const Landmarks tl = landmarksMoved(b.neutral, bl, [&](const Vec3& p) { return Vec3(centre + roll * (p - centre)); });
+  auto tip = [&](double share) {
+    Settings s;
+    s.registration.eyeLineShare = share;
+    return std::abs(carried(TransferSetup(b.neutral, bl, b.neutral, tl, s), b.neutral.vertexCount(), Vec3(0.01, 0, 0), 1));
+  };
+  const double without = tip(0), with = tip(RegistrationParams{}.eyeLineShare);
+  std::printf("a sideways motion tips by %.4f with the eyes' line, %.4f without\n", with, without);
+  EXPECT_GT(without, 0.01);  // the landmarks' roll is there to take back
+  EXPECT_LT(with, 0.7 * without);
 }

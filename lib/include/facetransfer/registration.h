@@ -9,6 +9,7 @@
 #include "facetransfer/regions.h"
 #include <Eigen/Dense>
 #include <array>
+#include <optional>
 #include <vector>
 
 namespace ft {
@@ -50,6 +51,11 @@ struct OpeningRims {
 /// found as openingSides finds them.
 std::array<OpeningRims, 3> openingRims(const Points& positions, const std::vector<std::array<int, 3>>& tris,
                                        const std::vector<int>& representative, const std::vector<int>& keyPoints);
+
+/// An opening's middle: the centre of its loop by length, so that neither
+/// mesh's spacing of vertices along the rims moves it. None for an opening
+/// the face does not have.
+std::optional<Vec3> openingCentre(const Points& positions, const OpeningRims& rims);
 
 /// A point on a rim, between two of its vertices: (1 - t) a + t b.
 struct RimPoint {
@@ -190,6 +196,15 @@ struct RegistrationParams {
   /// 0.030/0.042/0.032 -> 0.029/0.042/0.031 and the worst noise rise 0.010
   /// -> 0.008 (share 1: remesh 0.032 and rise 0.007 on the four worst draws).
   double fitRotationShare = 0.5;
+  /// Then the motion turns by this share of the way that lays the base's
+  /// line between its eye openings' centres onto the target's: it does not
+  /// depend on the landmarks, and eyes are level in every face. It fixes
+  /// roll and yaw, not pitch (the eye line's own axis). Bench board (111
+  /// rows): 33 better, 2 worse (at most +0.0025, dev_remesh_id at 1500
+  /// even vertices); dev_moved 0.0294 -> 0.0288, 0.92x as wide and 1.18x
+  /// as long 0.0457 -> 0.0418. At 1 the plain dev_dense_id got worse
+  /// (0.0376 -> 0.0379) and the dev_moved stretches mixed. 0: off.
+  double eyeLineShare = 0.5;
   /// The motion's stretch axes snap to the target file's axes, or else the
   /// face's (from the base's landmarks), within this angle (snapStretchAxes).
   /// ICT cases stretched 1.2x along the file's axes, pooled E_rel
