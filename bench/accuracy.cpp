@@ -322,6 +322,7 @@ int main(int argc, char** argv) {
     else if (a == "--stretch-snap-deg") gTuning.registration.stretchSnapDeg = std::stod(v);
     else if (a == "--stretch-read") gTuning.registration.stretchReadIterations = std::stoi(v);
     else if (a == "--eye-line-share") gTuning.registration.eyeLineShare = std::stod(v);
+    else if (a == "--mouth-pitch-share") gTuning.registration.mouthPitchShare = std::stod(v);
     else if (a == "--lip-arc-share") gTuning.registration.lipArcShare = std::stod(v);
     else if (a == "--lid-share") gTuning.registration.lidLandmarkShare = std::stod(v);
     else if (a == "--closed-lid-share") gTuning.registration.closedLidLandmarkShare = std::stod(v);

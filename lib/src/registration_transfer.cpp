@@ -116,8 +116,10 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
       shapeAwareMotion(stretch, settings_.registration.motionDeadZone, settings_.registration.motionFullAt);
   motionStretch_ = realStretch;
   const Eigen::Matrix3d keyTurn = keyPointTurn(realStretch, settings_.registration.fitRotationShare);
-  const Eigen::Matrix3d turn =
+  const Eigen::Matrix3d levelled =
       eyeLineTurn(baseRims, targetRims, keyTurn * stretch, settings_.registration.eyeLineShare) * keyTurn;
+  const Eigen::Matrix3d turn =
+      mouthPitchTurn(baseRims, targetRims, levelled * stretch, settings_.registration.mouthPitchShare) * levelled;
   switch (settings_.motionScale) {
     case MotionScale::Similarity: break;
     case MotionScale::Affine: baseToTarget_ = baseToTarget_ * turn * stretch; break;
@@ -164,6 +166,20 @@ Eigen::Matrix3d TransferSetup::eyeLineTurn(const std::array<OpeningRims, 3>& bas
   if (share <= 0 || !baseRight || !baseLeft || !right || !left) return Eigen::Matrix3d::Identity();
   const Eigen::AngleAxisd rest(Eigen::Quaterniond::FromTwoVectors(motion * (*baseLeft - *baseRight), *left - *right));
   return Eigen::AngleAxisd(share * rest.angle(), rest.axis()).toRotationMatrix();
+}
+
+Eigen::Matrix3d TransferSetup::mouthPitchTurn(const std::array<OpeningRims, 3>& baseRims,
+                                              const std::array<OpeningRims, 3>& targetRims,
+                                              const Eigen::Matrix3d& motion, double share) const {
+  std::array<std::optional<Vec3>, 3> b, t;
+  for (size_t o = 0; o < 3; ++o) b[o] = openingCentre(baseCommon_, baseRims[o]), t[o] = openingCentre(targetCommon_, targetRims[o]);
+  if (share <= 0 || !b[0] || !b[1] || !b[2] || !t[0] || !t[1] || !t[2]) return Eigen::Matrix3d::Identity();
+  const Vec3 axis = (*t[2] - *t[1]).normalized();
+  const auto flat = [&](const Vec3& v) { return Vec3(v - v.dot(axis) * axis); };
+  const Vec3 from = flat(motion * (*b[0] - 0.5 * (*b[1] + *b[2]))), to = flat(*t[0] - 0.5 * (*t[1] + *t[2]));
+  if (!(from.norm() > 0) || !(to.norm() > 0)) return Eigen::Matrix3d::Identity();
+  const double angle = std::atan2(from.cross(to).dot(axis), from.dot(to));
+  return Eigen::AngleAxisd(share * angle, axis).toRotationMatrix();
 }
 
 void TransferSetup::carryPieces(const PieceSplit& basePieces, const PieceSplit& targetPieces, const Triangulation& bt,

@@ -170,3 +170,25 @@ TEST(Demo, TheEyesLineTakesBackARollTheLandmarksReadWrongly) {
   EXPECT_GT(without, 0.01);  // the landmarks' roll is there to take back
   EXPECT_LT(with, 0.7 * without);
 }
+
+// The same with the landmarks turned 3 degrees about the eye line (pitch),
+// which the eyes' line cannot see: an upward motion then tips forward or
+// back. The line from the eyes' midpoint to the mouth's centre does not
+// depend on the landmarks and takes mouthPitchShare of that pitch back.
+TEST(Demo, TheMouthTakesBackAPitchTheLandmarksReadWrongly) {
+  const BaseModel& b = demoBase();
+  const Landmarks bl = readLandmarks(demo() + "/base/landmarks.json", b.neutral);
+  Vec3 centre = Vec3::Zero();
+  for (int k : bl.vertex) centre += b.neutral.positions[static_cast<size_t>(k)] / static_cast<double>(bl.vertex.size());
+  const Eigen::Matrix3d pitch = Eigen::AngleAxisd(3 * M_PI / 180, Vec3::UnitX()).toRotationMatrix();
+  const Landmarks tl = landmarksMoved(b.neutral, bl, [&](const Vec3& p) { return Vec3(centre + pitch * (p - centre)); });
+  auto tip = [&](double share) {
+    Settings s;
+    s.registration.mouthPitchShare = share;
+    return std::abs(carried(TransferSetup(b.neutral, bl, b.neutral, tl, s), b.neutral.vertexCount(), Vec3(0, 0.01, 0), 2));
+  };
+  const double without = tip(0), with = tip(RegistrationParams{}.mouthPitchShare);
+  std::printf("an upward motion tips by %.4f with the mouth's line, %.4f without\n", with, without);
+  EXPECT_GT(without, 0.01);  // the landmarks' pitch is there to take back
+  EXPECT_LT(with, 0.9 * without);
+}

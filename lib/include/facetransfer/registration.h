@@ -205,6 +205,11 @@ struct RegistrationParams {
   /// as long 0.0457 -> 0.0418. At 1 the plain dev_dense_id got worse
   /// (0.0376 -> 0.0379) and the dev_moved stretches mixed. 0: off.
   double eyeLineShare = 0.5;
+  /// Then it turns about the target's eye line (pitch, which that line
+  /// cannot see) by this share of the way that lays the base's line from
+  /// its eyes' midpoint to its mouth's centre onto the target's. The
+  /// identities' own pitch comes with it, so only a part. 0: off.
+  double mouthPitchShare = 0.25;
   /// The motion's stretch axes snap to the target file's axes, or else the
   /// face's (from the base's landmarks), within this angle (snapStretchAxes).
   /// ICT cases stretched 1.2x along the file's axes, pooled E_rel
