@@ -143,8 +143,15 @@ Case noisy(const Case& in, unsigned seed) {
       const double d = (P[u] - P[v]).norm();
       if (d > 0.75 * r && d < 1.25 * r) ring.push_back(static_cast<int>(u));
     }
-    if (ring.empty()) return v;
-    return ring[std::uniform_int_distribution<size_t>(0, ring.size() - 1)(rng)];
+    if (!ring.empty()) return ring[std::uniform_int_distribution<size_t>(0, ring.size() - 1)(rng)];
+    // A coarse target may have no vertex that far: the vertex nearest a
+    // point 3 mm off in a random direction, as a click that far off snaps.
+    std::normal_distribution<double> g;
+    const Vec3 off = Vec3(g(rng), g(rng), g(rng)).normalized() * r;
+    int best = v;
+    for (size_t u = 0; u < P.size(); ++u)
+      if ((P[u] - P[v] - off).squaredNorm() < (P[static_cast<size_t>(best)] - P[v] - off).squaredNorm()) best = static_cast<int>(u);
+    return best;
   };
   // Every point draws, so that --noise-only leaves the others' draws as they are.
   auto maybe = [&](int v, size_t k) {

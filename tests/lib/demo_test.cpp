@@ -174,7 +174,8 @@ TEST(Demo, TheEyesLineTakesBackARollTheLandmarksReadWrongly) {
 // The same with the landmarks turned 3 degrees about the eye line (pitch),
 // which the eyes' line cannot see: an upward motion then tips forward or
 // back. The line from the eyes' midpoint to the mouth's centre does not
-// depend on the landmarks and takes mouthPitchShare of that pitch back.
+// depend on the landmarks and takes mouthPitchShare of that pitch back
+// (tipped 0.0205 per unit without, 0.0155 with).
 TEST(Demo, TheMouthTakesBackAPitchTheLandmarksReadWrongly) {
   const BaseModel& b = demoBase();
   const Landmarks bl = readLandmarks(demo() + "/base/landmarks.json", b.neutral);
