@@ -208,7 +208,11 @@ struct RegistrationParams {
   /// Then it turns about the target's eye line (pitch, which that line
   /// cannot see) by this share of the way that lays the base's line from
   /// its eyes' midpoint to its mouth's centre onto the target's. The
-  /// identities' own pitch comes with it, so only a part. 0: off.
+  /// identities' own pitch comes with it (ICT's: -0.3 to 2.2 degrees from
+  /// the base's), so only a part. Bench board (111 rows): 34 better, 27
+  /// worse (at most +0.0049, dev_moved 15% shorter); the stretched
+  /// dev_dense_id's worst noise rise 0.0099 -> 0.0081. At 0.5 plain
+  /// dev_moved went 0.0288 -> 0.0322. 0: off.
   double mouthPitchShare = 0.25;
   /// The motion's stretch axes snap to the target file's axes, or else the
   /// face's (from the base's landmarks), within this angle (snapStretchAxes).
