@@ -147,47 +147,44 @@ TEST(Demo, AStretchedHeadWithItsLandmarksDrawnInGetsTheWholeStretch) {
 }
 
 // The demo head as its own target, its landmarks each moved to the vertex
-// nearest their spot turned 3 degrees about the face's depth axis, as a
-// tilted reference picture might place them: the landmarks then read a
-// roll the head does not have, and a sideways motion tips up or down. The
-// line between the eye openings' centres does not depend on them and
-// takes eyeLineShare of that roll back (tipped 0.0471 per unit without,
-// 0.0214 with).
-TEST(Demo, TheEyesLineTakesBackARollTheLandmarksReadWrongly) {
+// nearest their spot turned 3 degrees about `axis` (through their centre),
+// as a tilted reference picture might place them. How far a base motion
+// then tips into `component`, per unit, with `tune` given the share.
+double tipWithLandmarksTurned(const Vec3& axis, const Vec3& motion, int component,
+                              const std::function<void(Settings&, double)>& tune, double share) {
   const BaseModel& b = demoBase();
   const Landmarks bl = readLandmarks(demo() + "/base/landmarks.json", b.neutral);
   Vec3 centre = Vec3::Zero();
   for (int k : bl.vertex) centre += b.neutral.positions[static_cast<size_t>(k)] / static_cast<double>(bl.vertex.size());
-  const Eigen::Matrix3d roll = Eigen::AngleAxisd(3 * M_PI / 180, Vec3::UnitZ()).toRotationMatrix();
-  const Landmarks tl = landmarksMoved(b.neutral, bl, [&](const Vec3& p) { return Vec3(centre + roll * (p - centre)); });
-  auto tip = [&](double share) {
-    Settings s;
-    s.registration.eyeLineShare = share;
-    return std::abs(carried(TransferSetup(b.neutral, bl, b.neutral, tl, s), b.neutral.vertexCount(), Vec3(0.01, 0, 0), 1));
-  };
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(3 * M_PI / 180, axis).toRotationMatrix();
+  const Landmarks tl = landmarksMoved(b.neutral, bl, [&](const Vec3& p) { return Vec3(centre + turn * (p - centre)); });
+  Settings s;
+  tune(s, share);
+  return std::abs(carried(TransferSetup(b.neutral, bl, b.neutral, tl, s), b.neutral.vertexCount(), motion, component));
+}
+
+// Turned about the face's depth axis, the landmarks read a roll the head
+// does not have, and a sideways motion tips up or down. The line between
+// the eye openings' centres does not depend on them and takes
+// eyeLineShare of that roll back (tipped 0.0471 per unit without, 0.0214
+// with).
+TEST(Demo, TheEyesLineTakesBackARollTheLandmarksReadWrongly) {
+  const auto tune = [](Settings& s, double share) { s.registration.eyeLineShare = share; };
+  const auto tip = [&](double share) { return tipWithLandmarksTurned(Vec3::UnitZ(), Vec3(0.01, 0, 0), 1, tune, share); };
   const double without = tip(0), with = tip(RegistrationParams{}.eyeLineShare);
   std::printf("a sideways motion tips by %.4f with the eyes' line, %.4f without\n", with, without);
   EXPECT_GT(without, 0.01);  // the landmarks' roll is there to take back
   EXPECT_LT(with, 0.7 * without);
 }
 
-// The same with the landmarks turned 3 degrees about the eye line (pitch),
-// which the eyes' line cannot see: an upward motion then tips forward or
-// back. The line from the eyes' midpoint to the mouth's centre does not
-// depend on the landmarks and takes mouthPitchShare of that pitch back
-// (tipped 0.0205 per unit without, 0.0155 with).
+// Turned about the eye line (pitch), which the eyes' line cannot see, an
+// upward motion tips forward or back. The line from the eyes' midpoint to
+// the mouth's centre does not depend on the landmarks and takes
+// mouthPitchShare of that pitch back (tipped 0.0205 per unit without,
+// 0.0155 with).
 TEST(Demo, TheMouthTakesBackAPitchTheLandmarksReadWrongly) {
-  const BaseModel& b = demoBase();
-  const Landmarks bl = readLandmarks(demo() + "/base/landmarks.json", b.neutral);
-  Vec3 centre = Vec3::Zero();
-  for (int k : bl.vertex) centre += b.neutral.positions[static_cast<size_t>(k)] / static_cast<double>(bl.vertex.size());
-  const Eigen::Matrix3d pitch = Eigen::AngleAxisd(3 * M_PI / 180, Vec3::UnitX()).toRotationMatrix();
-  const Landmarks tl = landmarksMoved(b.neutral, bl, [&](const Vec3& p) { return Vec3(centre + pitch * (p - centre)); });
-  auto tip = [&](double share) {
-    Settings s;
-    s.registration.mouthPitchShare = share;
-    return std::abs(carried(TransferSetup(b.neutral, bl, b.neutral, tl, s), b.neutral.vertexCount(), Vec3(0, 0.01, 0), 2));
-  };
+  const auto tune = [](Settings& s, double share) { s.registration.mouthPitchShare = share; };
+  const auto tip = [&](double share) { return tipWithLandmarksTurned(Vec3::UnitX(), Vec3(0, 0.01, 0), 2, tune, share); };
   const double without = tip(0), with = tip(RegistrationParams{}.mouthPitchShare);
   std::printf("an upward motion tips by %.4f with the mouth's line, %.4f without\n", with, without);
   EXPECT_GT(without, 0.01);  // the landmarks' pitch is there to take back
