@@ -12,6 +12,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <future>
+#include <optional>
 
 namespace ft {
 namespace {
@@ -22,6 +23,40 @@ constexpr size_t kForehead = 14, kChin = 15;
 // Forehead to chin: the unit of the reaches below.
 double faceLength(const Points& x, const std::vector<int>& keys) {
   return (x[static_cast<size_t>(keys[kForehead])] - x[static_cast<size_t>(keys[kChin])]).norm();
+}
+
+// The openings' centres (openingCentre): mouth, right eye, left eye.
+using OpeningCentres = std::array<std::optional<Vec3>, 3>;
+
+OpeningCentres centresOf(const Points& x, const std::array<OpeningRims, 3>& rims) {
+  return {openingCentre(x, rims[0]), openingCentre(x, rims[1]), openingCentre(x, rims[2])};
+}
+
+// `share` of the rotation that lays the base's line between its eye
+// openings' centres, carried by `motion`, onto the target's; the identity
+// where either face has an eye closed over.
+Eigen::Matrix3d eyeLineTurn(const OpeningCentres& base, const OpeningCentres& target, const Eigen::Matrix3d& motion,
+                            double share) {
+  if (share <= 0 || !base[1] || !base[2] || !target[1] || !target[2]) return Eigen::Matrix3d::Identity();
+  const Eigen::AngleAxisd rest(
+      Eigen::Quaterniond::FromTwoVectors(motion * (*base[2] - *base[1]), *target[2] - *target[1]));
+  return Eigen::AngleAxisd(share * rest.angle(), rest.axis()).toRotationMatrix();
+}
+
+// `share` of the turn about the target's eye line that lays the base's line
+// from its eyes' midpoint to its mouth's centre, carried by `motion`, onto
+// the target's; the identity where an opening is missing.
+Eigen::Matrix3d mouthPitchTurn(const OpeningCentres& base, const OpeningCentres& target,
+                               const Eigen::Matrix3d& motion, double share) {
+  const auto all = [](const OpeningCentres& c) { return c[0] && c[1] && c[2]; };
+  if (share <= 0 || !all(base) || !all(target)) return Eigen::Matrix3d::Identity();
+  const Vec3 axis = (*target[2] - *target[1]).normalized();
+  const auto flat = [&](const Vec3& v) { return Vec3(v - v.dot(axis) * axis); };
+  const Vec3 from = flat(motion * (*base[0] - 0.5 * (*base[1] + *base[2])));
+  const Vec3 to = flat(*target[0] - 0.5 * (*target[1] + *target[2]));
+  if (!(from.norm() > 0) || !(to.norm() > 0)) return Eigen::Matrix3d::Identity();
+  const double angle = std::atan2(from.cross(to).dot(axis), from.dot(to));
+  return Eigen::AngleAxisd(share * angle, axis).toRotationMatrix();
 }
 }  // namespace
 
@@ -116,10 +151,11 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
       shapeAwareMotion(stretch, settings_.registration.motionDeadZone, settings_.registration.motionFullAt);
   motionStretch_ = realStretch;
   const Eigen::Matrix3d keyTurn = keyPointTurn(realStretch, settings_.registration.fitRotationShare);
+  const OpeningCentres baseCentres = centresOf(baseCommon_, baseRims), targetCentres = centresOf(targetCommon_, targetRims);
   const Eigen::Matrix3d levelled =
-      eyeLineTurn(baseRims, targetRims, keyTurn * stretch, settings_.registration.eyeLineShare) * keyTurn;
+      eyeLineTurn(baseCentres, targetCentres, keyTurn * stretch, settings_.registration.eyeLineShare) * keyTurn;
   const Eigen::Matrix3d turn =
-      mouthPitchTurn(baseRims, targetRims, levelled * stretch, settings_.registration.mouthPitchShare) * levelled;
+      mouthPitchTurn(baseCentres, targetCentres, levelled * stretch, settings_.registration.mouthPitchShare) * levelled;
   switch (settings_.motionScale) {
     case MotionScale::Similarity: break;
     case MotionScale::Affine: baseToTarget_ = baseToTarget_ * turn * stretch; break;
@@ -156,30 +192,6 @@ Eigen::Matrix3d TransferSetup::keyPointTurn(const Eigen::Matrix3d& stretch, doub
   const Eigen::Matrix3d landmarks = kabschRotation(base, target);
   const Eigen::AngleAxisd rest(landmarks.transpose() * kabschRotation(base, fitted));
   return landmarks * Eigen::AngleAxisd(share * rest.angle(), rest.axis()).toRotationMatrix();
-}
-
-Eigen::Matrix3d TransferSetup::eyeLineTurn(const std::array<OpeningRims, 3>& baseRims,
-                                           const std::array<OpeningRims, 3>& targetRims, const Eigen::Matrix3d& motion,
-                                           double share) const {
-  const auto baseRight = openingCentre(baseCommon_, baseRims[1]), baseLeft = openingCentre(baseCommon_, baseRims[2]);
-  const auto right = openingCentre(targetCommon_, targetRims[1]), left = openingCentre(targetCommon_, targetRims[2]);
-  if (share <= 0 || !baseRight || !baseLeft || !right || !left) return Eigen::Matrix3d::Identity();
-  const Eigen::AngleAxisd rest(Eigen::Quaterniond::FromTwoVectors(motion * (*baseLeft - *baseRight), *left - *right));
-  return Eigen::AngleAxisd(share * rest.angle(), rest.axis()).toRotationMatrix();
-}
-
-Eigen::Matrix3d TransferSetup::mouthPitchTurn(const std::array<OpeningRims, 3>& baseRims,
-                                              const std::array<OpeningRims, 3>& targetRims,
-                                              const Eigen::Matrix3d& motion, double share) const {
-  std::array<std::optional<Vec3>, 3> b, t;
-  for (size_t o = 0; o < 3; ++o) b[o] = openingCentre(baseCommon_, baseRims[o]), t[o] = openingCentre(targetCommon_, targetRims[o]);
-  if (share <= 0 || !b[0] || !b[1] || !b[2] || !t[0] || !t[1] || !t[2]) return Eigen::Matrix3d::Identity();
-  const Vec3 axis = (*t[2] - *t[1]).normalized();
-  const auto flat = [&](const Vec3& v) { return Vec3(v - v.dot(axis) * axis); };
-  const Vec3 from = flat(motion * (*b[0] - 0.5 * (*b[1] + *b[2]))), to = flat(*t[0] - 0.5 * (*t[1] + *t[2]));
-  if (!(from.norm() > 0) || !(to.norm() > 0)) return Eigen::Matrix3d::Identity();
-  const double angle = std::atan2(from.cross(to).dot(axis), from.dot(to));
-  return Eigen::AngleAxisd(share * angle, axis).toRotationMatrix();
 }
 
 void TransferSetup::carryPieces(const PieceSplit& basePieces, const PieceSplit& targetPieces, const Triangulation& bt,

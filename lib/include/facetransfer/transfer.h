@@ -121,16 +121,6 @@ private:
   /// target's, turned by `share` of the rest of the way onto the fitted
   /// base's (common frame).
   Eigen::Matrix3d keyPointTurn(const Eigen::Matrix3d& stretch, double share) const;
-  /// `share` of the rotation that lays the base's line between its eye
-  /// openings' centres, carried by `motion`, onto the target's (common
-  /// frame); the identity where either face has an eye closed over.
-  Eigen::Matrix3d eyeLineTurn(const std::array<OpeningRims, 3>& baseRims, const std::array<OpeningRims, 3>& targetRims,
-                              const Eigen::Matrix3d& motion, double share) const;
-  /// `share` of the turn about the target's eye line that lays the base's
-  /// line from its eyes' midpoint to its mouth's centre, carried by
-  /// `motion`, onto the target's; the identity where an opening is missing.
-  Eigen::Matrix3d mouthPitchTurn(const std::array<OpeningRims, 3>& baseRims, const std::array<OpeningRims, 3>& targetRims,
-                                 const Eigen::Matrix3d& motion, double share) const;
   /// The base face's axes in the common frame, as columns: eye to eye (its
   /// right to its left), chin to forehead, out of the face.
   Eigen::Matrix3d faceAxes() const;
