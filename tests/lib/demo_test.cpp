@@ -149,18 +149,24 @@ TEST(Demo, AStretchedHeadWithItsLandmarksDrawnInGetsTheWholeStretch) {
 // The demo head as its own target, its landmarks each moved to the vertex
 // nearest their spot turned 3 degrees about `axis` (through their centre),
 // as a tilted reference picture might place them. How far a base motion
-// then tips into `component`, per unit, with `tune` given the share.
-double tipWithLandmarksTurned(const Vec3& axis, const Vec3& motion, int component,
-                              const std::function<void(Settings&, double)>& tune, double share) {
+// then tips into `component`, per unit, with the registration parameter
+// `share` at 0 and at its default.
+struct Tips {
+  double without, with;
+};
+Tips tipsWithLandmarksTurned(const Vec3& axis, const Vec3& motion, int component, double RegistrationParams::*share) {
   const BaseModel& b = demoBase();
   const Landmarks bl = readLandmarks(demo() + "/base/landmarks.json", b.neutral);
   Vec3 centre = Vec3::Zero();
   for (int k : bl.vertex) centre += b.neutral.positions[static_cast<size_t>(k)] / static_cast<double>(bl.vertex.size());
   const Eigen::Matrix3d turn = Eigen::AngleAxisd(3 * M_PI / 180, axis).toRotationMatrix();
   const Landmarks tl = landmarksMoved(b.neutral, bl, [&](const Vec3& p) { return Vec3(centre + turn * (p - centre)); });
-  Settings s;
-  tune(s, share);
-  return std::abs(carried(TransferSetup(b.neutral, bl, b.neutral, tl, s), b.neutral.vertexCount(), motion, component));
+  const auto tip = [&](double value) {
+    Settings s;
+    s.registration.*share = value;
+    return std::abs(carried(TransferSetup(b.neutral, bl, b.neutral, tl, s), b.neutral.vertexCount(), motion, component));
+  };
+  return {tip(0), tip(RegistrationParams{}.*share)};
 }
 
 // Turned about the face's depth axis, the landmarks read a roll the head
@@ -169,9 +175,8 @@ double tipWithLandmarksTurned(const Vec3& axis, const Vec3& motion, int componen
 // eyeLineShare of that roll back (tipped 0.0471 per unit without, 0.0214
 // with).
 TEST(Demo, TheEyesLineTakesBackARollTheLandmarksReadWrongly) {
-  const auto tune = [](Settings& s, double share) { s.registration.eyeLineShare = share; };
-  const auto tip = [&](double share) { return tipWithLandmarksTurned(Vec3::UnitZ(), Vec3(0.01, 0, 0), 1, tune, share); };
-  const double without = tip(0), with = tip(RegistrationParams{}.eyeLineShare);
+  const auto [without, with] =
+      tipsWithLandmarksTurned(Vec3::UnitZ(), Vec3(0.01, 0, 0), 1, &RegistrationParams::eyeLineShare);
   std::printf("a sideways motion tips by %.4f with the eyes' line, %.4f without\n", with, without);
   EXPECT_GT(without, 0.01);  // the landmarks' roll is there to take back
   EXPECT_LT(with, 0.7 * without);
@@ -183,9 +188,8 @@ TEST(Demo, TheEyesLineTakesBackARollTheLandmarksReadWrongly) {
 // mouthPitchShare of that pitch back (tipped 0.0205 per unit without,
 // 0.0155 with).
 TEST(Demo, TheMouthTakesBackAPitchTheLandmarksReadWrongly) {
-  const auto tune = [](Settings& s, double share) { s.registration.mouthPitchShare = share; };
-  const auto tip = [&](double share) { return tipWithLandmarksTurned(Vec3::UnitX(), Vec3(0, 0.01, 0), 2, tune, share); };
-  const double without = tip(0), with = tip(RegistrationParams{}.mouthPitchShare);
+  const auto [without, with] =
+      tipsWithLandmarksTurned(Vec3::UnitX(), Vec3(0, 0.01, 0), 2, &RegistrationParams::mouthPitchShare);
   std::printf("an upward motion tips by %.4f with the mouth's line, %.4f without\n", with, without);
   EXPECT_GT(without, 0.01);  // the landmarks' pitch is there to take back
   EXPECT_LT(with, 0.9 * without);
