@@ -50,19 +50,46 @@ BoundaryLoops boundaryLoops(size_t n, const std::vector<std::array<int, 3>>& tri
     }
     i = j;
   }
-  std::vector<char> seen(n, 0);
+  // The boundary edges split into simple cycles: where two loops share a
+  // vertex (a lash glued to a lid rim by one corner), each is a loop of its
+  // own rather than one loop that touches itself, which has no rims. Each
+  // walk follows unused edges and cuts out a cycle whenever it comes back
+  // to a vertex on its path.
+  std::vector<std::vector<char>> used(n);
+  for (size_t v = 0; v < n; ++v) used[v].assign(out.next[v].size(), 0);
+  auto useEdge = [&](int a, int b) {
+    for (size_t k = 0; k < out.next[static_cast<size_t>(a)].size(); ++k)
+      if (out.next[static_cast<size_t>(a)][k] == b && !used[static_cast<size_t>(a)][k]) {
+        used[static_cast<size_t>(a)][k] = 1;
+        return;
+      }
+  };
+  std::vector<int> onPath(n, -1);
   for (size_t v = 0; v < n; ++v) {
-    if (seen[v] || out.next[v].empty()) continue;
-    std::vector<int> loop, stack{static_cast<int>(v)};
-    seen[v] = 1;
-    while (!stack.empty()) {
-      const int u = stack.back();
-      stack.pop_back();
-      loop.push_back(u);
-      for (int w : out.next[static_cast<size_t>(u)])
-        if (!seen[static_cast<size_t>(w)]) seen[static_cast<size_t>(w)] = 1, stack.push_back(w);
+    std::vector<int> path{static_cast<int>(v)};
+    onPath[v] = 0;
+    for (;;) {
+      const auto at = static_cast<size_t>(path.back());
+      int w = -1;
+      for (size_t k = 0; k < out.next[at].size() && w < 0; ++k)
+        if (!used[at][k]) used[at][k] = 1, w = out.next[at][k];
+      if (w < 0) break;
+      useEdge(w, static_cast<int>(at));
+      const auto wi = static_cast<size_t>(w);
+      if (onPath[wi] < 0) {
+        onPath[wi] = static_cast<int>(path.size());
+        path.push_back(w);
+        continue;
+      }
+      // Back on the path: the part from w on is a cycle; w stays on the path.
+      std::vector<int> loop(path.begin() + onPath[wi], path.end());
+      for (size_t k = static_cast<size_t>(onPath[wi]) + 1; k < path.size(); ++k) onPath[static_cast<size_t>(path[k])] = -1;
+      path.resize(static_cast<size_t>(onPath[wi]) + 1);
+      out.loops.push_back(std::move(loop));
     }
-    out.loops.push_back(std::move(loop));
+    // An open chain (a non-manifold boundary) is kept as a loop as well.
+    if (path.size() > 1) out.loops.push_back(path);
+    for (int u : path) onPath[static_cast<size_t>(u)] = -1;
   }
   return out;
 }

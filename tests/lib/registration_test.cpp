@@ -131,6 +131,26 @@ TEST(OpeningSides, EachRimRunsAlongTheBoundaryFromTheFacesRightCorner) {
   EXPECT_GT((at(mouth.corners[1]) - at(mouth.corners[0])).dot(rightToLeft), 0);
 }
 
+// A lash or a strip glued to a lid by one corner shares a vertex with the
+// opening's boundary. The two loops then touch at that vertex, and taken as
+// one loop they split into no upper and lower rim: the opening was lost.
+TEST(OpeningSides, ATriangleGluedToARimByOneCornerLeavesTheOpeningItsRims) {
+  Landmarks l;
+  Mesh m = test::slitFace(30, 36, &l);
+  const OpeningRims plain = openingRims(m.positions, triangulate(m).tris, identity(m.vertexCount()), keyPoints(l))[0];
+  ASSERT_GT(plain.upper.size(), 2u);
+  const int root = plain.upper[plain.upper.size() / 2];
+  const Vec3 r = m.positions[static_cast<size_t>(root)];
+  const int first = static_cast<int>(m.positions.size());
+  m.positions.push_back(r + Vec3(0.01, 0, 0.01));
+  m.positions.push_back(r + Vec3(0.005, 0.05, 0.02));
+  m.addPolygon({root, first, first + 1});
+  const OpeningRims glued = openingRims(m.positions, triangulate(m).tris, identity(m.vertexCount()), keyPoints(l))[0];
+  EXPECT_EQ(glued.upper, plain.upper);
+  EXPECT_EQ(glued.lower, plain.lower);
+  EXPECT_EQ(glued.corners, plain.corners);
+}
+
 TEST(OpeningSides, MovingTheLandmarksChangesNothing) {
   const int nx = 30, ny = 36;
   Landmarks l;
