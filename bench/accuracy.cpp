@@ -12,6 +12,7 @@
 //                                   [--noise-only k,..]  (key points the noise moves: 0-13 landmarks, 14 forehead, 15 chin)
 //                                   [--stiffness-start A] [--stiffness-end A] [--steps N]
 //                                   [--iterations N] [--landmark-weight W] [--motion-scale similarity|affine|auto]
+//                                   [--landmark-in-plane W] [--closed-in-plane W] [--rim-affine W]
 #include "facetransfer/base_model.h"
 #include "facetransfer/eval.h"
 #include "facetransfer/io.h"
@@ -325,6 +326,8 @@ int main(int argc, char** argv) {
     else if (a == "--target-term") gTuning.registration.targetTermWeight = std::stod(v);
     else if (a == "--landmark-decay") gTuning.registration.landmarkDecay = std::stod(v);
     else if (a == "--landmark-in-plane") gTuning.registration.landmarkInPlaneWeight = std::stod(v);
+    else if (a == "--closed-in-plane") gTuning.registration.closedInPlaneWeight = std::stod(v);
+    else if (a == "--rim-affine") gTuning.registration.rimAffineWeight = std::stod(v);
     else if (a == "--rim-reach") gTuning.registration.rimReach = std::stod(v);
     else if (a == "--stretch-snap-deg") gTuning.registration.stretchSnapDeg = std::stod(v);
     else if (a == "--stretch-read") gTuning.registration.stretchReadIterations = std::stoi(v);

@@ -201,7 +201,7 @@ Vec3 leastSpreadAxis(const Points& x, const std::vector<int>& keys) {
 }
 
 // The key points' weight while stage 3 reads the stretch, against 1 per
-// surface match (stage 1 ends at landmarkInPlaneWeight, 1000).
+// surface match (stage 1 ends at landmarkInPlaneWeight, 300 or 1000).
 constexpr double kStretchReadKeyWeight = 1;
 
 // A lip's rim from corner to corner, by its share of the rim's length: the
@@ -441,13 +441,23 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   // landmarks decide: they span the face's height and width well and its
   // depth poorly (~3 cm), so across the face their weight stays at
   // landmarkInPlaneWeight while in depth it hands over to the surfaces.
+  // The openings' rims hold it across the face too, where the target has
+  // all three (the seams of an opening one face lacks are dropped from both).
+  const bool allOpen = [&] {
+    std::array<bool, kSeamSideCount> seen{};
+    for (signed char s : bSide) seen[static_cast<size_t>(s)] = true;
+    return std::all_of(seen.begin() + 1, seen.end(), [](bool b) { return b; });
+  }();
+  const double rimAcross = allOpen ? prm.rimAffineWeight : 0.0;
+  const double inPlaneWeight = allOpen ? prm.landmarkInPlaneWeight : prm.closedInPlaneWeight;
   const Vec3 depth = leastSpreadAxis(B, bIn.keyPoints);
   const Eigen::Matrix3d depthPart = depth * depth.transpose();
   const Eigen::Matrix3d acrossPart = Eigen::Matrix3d::Identity() - depthPart;
   // One step of the affine map from the current matches, with the key
-  // points weighing `across` along the face and `inDepth` across it; the
-  // fit X becomes the base under the new map.
-  auto affineStep = [&](double across, double inDepth) {
+  // points weighing `across` along the face and `inDepth` across it, and
+  // each rim vertex `rims` along it; the fit X becomes the base under the
+  // new map.
+  auto affineStep = [&](double across, double inDepth, double rims) {
     findMatches(true);
     AffineSystem sys;
     auto hom = [](const Vec3& p) { return Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0); };
@@ -463,6 +473,16 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     for (size_t k = 0; k < bIn.keyPoints.size(); ++k)
       sys.addPoint(hom(B[static_cast<size_t>(bIn.keyPoints[k])]), T[static_cast<size_t>(tIn.keyPoints[k])],
                    share[k] * (across * acrossPart + inDepth * depthPart));
+    // A rim vertex's closest point on the target's rim says where across
+    // the face the opening is, not how deep (the eye's hole is folded into
+    // its socket), and stays near where the fit put it, as a surface match.
+    if (rims > 0 && useBoundary)
+      for (size_t i = 0; i < n; ++i) {
+        if (!pullsBoundary(i) || bSide[i] == NoSide) continue;
+        const SurfaceHit h = targetBoundary.closest(T, X[i], bSide[i]);
+        if (h.tri >= 0 && h.dist2 <= prm.rimReach * prm.rimReach * reject * reject)
+          sys.addPoint(hom(B[i]), h.point, rims * acrossPart);
+      }
     const Eigen::Matrix<double, 4, 3> A = sys.solve();  // x' = A^T [x; 1]
     AffineMap map{A.topRows<3>().transpose(), A.row(3).transpose()};
     for (size_t i = 0; i < n; ++i) X[i] = map.linear * B[i] + map.shift;
@@ -473,7 +493,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     // that closest points alone would slide past) and hand over to the surfaces.
     const double lead = prm.affineIterations > 1 ? 1.0 - double(it) / (prm.affineIterations - 1) : 0.0;
     const double landmarkWeight = prm.landmarkWeight * std::pow(100.0, lead);
-    affineStep(std::max(landmarkWeight, prm.landmarkInPlaneWeight), landmarkWeight);
+    affineStep(std::max(landmarkWeight, inPlaneWeight), landmarkWeight, rimAcross);
     report(progress, "registration", 0.2 * (it + 1) / prm.affineIterations);
   }
   const Points B0 = X;  // the affinely aligned base: rest of the non-rigid stage
@@ -668,7 +688,10 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   AffineMap stretchMap = affineFit(B, X, bOk);
   if (prm.stretchReadIterations > 0) {
     for (size_t i = 0; i < n; ++i) X[i] = stretchMap.linear * B[i] + stretchMap.shift;
-    for (int it = 0; it < prm.stretchReadIterations; ++it) stretchMap = affineStep(kStretchReadKeyWeight, kStretchReadKeyWeight);
+    // The rims stay out: the stretch is read by the surfaces alone, as the
+    // figures above were measured.
+    for (int it = 0; it < prm.stretchReadIterations; ++it)
+      stretchMap = affineStep(kStretchReadKeyWeight, kStretchReadKeyWeight, 0.0);
   }
   out.linear = stretchMap.linear;
   report(progress, "registration", 1.0);

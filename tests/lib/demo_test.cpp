@@ -194,3 +194,42 @@ TEST(Demo, TheMouthTakesBackAPitchTheLandmarksReadWrongly) {
   EXPECT_GT(without, 0.01);  // the landmarks' pitch is there to take back
   EXPECT_LT(with, 0.9 * without);
 }
+
+// The demo head as its own target, each landmark and scale point moved to
+// the vertex nearest a spot 3 mm off in its own direction across the face.
+// Its true correspondence is the identity: how far, on average, a target
+// vertex's base point then lies from its own vertex, with the openings'
+// rims holding the affine stage (the default) and with the landmarks
+// leading it alone, as before (in-plane weight 1000, no rims).
+TEST(Demo, TheOpeningsRimsHoldTheFitWhereTheLandmarksAreOff) {
+  const BaseModel& b = demoBase();
+  const Landmarks bl = readLandmarks(demo() + "/base/landmarks.json", b.neutral);
+  const Points& x = b.neutral.positions;
+  const double mm = (x[static_cast<size_t>(bl.forehead)] - x[static_cast<size_t>(bl.chin)]).norm() / 146.0;
+  const Landmarks tl = landmarksMoved(b.neutral, bl, [&](const Vec3& p) {
+    // A direction that differs from point to point but not from run to run.
+    const double turn = std::fmod(97.0 * (p.x() + 3.0 * p.y()) / mm, 2 * M_PI);
+    return Vec3(p + 3 * mm * Vec3(std::cos(turn), std::sin(turn), 0));
+  });
+  int moved = (tl.forehead != bl.forehead) + (tl.chin != bl.chin);
+  for (size_t k = 0; k < bl.vertex.size(); ++k) moved += tl.vertex[k] != bl.vertex[k];
+  ASSERT_GE(moved, 12) << "most key points are off";
+  const auto slide = [&](double inPlane, double rims) {
+    Settings s;
+    s.registration.landmarkInPlaneWeight = inPlane;
+    s.registration.rimAffineWeight = rims;
+    const TransferSetup setup(b.neutral, bl, b.neutral, tl, s);
+    const Correspondence& c = setup.correspondence();
+    double sum = 0;
+    for (size_t j = 0; j < c.size(); ++j) {
+      Vec3 p = Vec3::Zero();
+      for (size_t k = 0; k < 3; ++k) p += c.weight[j][k] * x[static_cast<size_t>(c.vertex[j][k])];
+      sum += (p - x[j]).norm();
+    }
+    return sum / static_cast<double>(c.size()) / mm;
+  };
+  const RegistrationParams defaults;
+  const double held = slide(defaults.landmarkInPlaneWeight, defaults.rimAffineWeight), led = slide(1000, 0);
+  std::printf("mean slide %.2f mm with the rims, %.2f mm with the landmarks alone\n", held, led);
+  EXPECT_LT(held, 0.8 * led);
+}

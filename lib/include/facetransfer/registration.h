@@ -111,12 +111,33 @@ struct RegistrationParams {
   /// width) never falls below this; in depth, where they span only ~3 cm,
   /// it decays to landmarkWeight and the surfaces decide. The surfaces'
   /// point-to-plane pull leaves the along-surface placement to the
-  /// landmarks, and at the decayed weight a target identity whose shape
-  /// pulls it shorter than its landmarks (dev_remesh_id) lost its eyes
-  /// (eyeBlink_L 0.070 -> 0.187). ICT cases, pooled E_rel: plain
-  /// 0.029/0.042/0.031 -> 0.027/0.042/0.033, 1.2x deeper 0.035/0.093/0.079
-  /// -> 0.034/0.052/0.039 (300: dev_moved's brows 0.067 for 0.060).
-  double landmarkInPlaneWeight = 1000;
+  /// landmarks and the openings' rims (rimAffineWeight); with neither, a
+  /// target identity whose shape pulls it shorter than its landmarks
+  /// (dev_remesh_id) lost its eyes (eyeBlink_L 0.070 -> 0.187). This weight
+  /// holds where the target has all three openings; where one is closed
+  /// over, closedInPlaneWeight.
+  double landmarkInPlaneWeight = 300;
+  /// The same where the target has an opening closed over: the rims left
+  /// would hold the fit unevenly, and the landmarks lead alone (at 300, with
+  /// the other rims at 200: closed-eyes + landmark noise, seed 7, eyeBlink_L
+  /// / _R 0.131 / 0.133 -> 0.382 / 0.376).
+  double closedInPlaneWeight = 1000;
+  /// Per base rim vertex, the weight across the face that pulls it in the
+  /// affine stage onto the closest point of the target's rim on its own
+  /// side of the opening, where the target has all three openings. The
+  /// rims do not depend on the landmarks: with the landmarks alone leading
+  /// across the face (in-plane weight 1000), moving each by 3 to 6 mm
+  /// (dev_remesh_id, seed 9) slid the fit up the smooth forehead by up to
+  /// 4.6 mm and raised pooled E_rel 0.0285 -> 0.0497. With the rims at 100
+  /// and the landmarks at 300, over ten draws the worst rise is 0.0083 /
+  /// 0.0051 / 0.0041 (remesh / dense / moved; 0.0212 / 0.0066 / 0.0081
+  /// before), clean 0.0285 / 0.0384 / 0.0281 -> 0.0266 / 0.0390 / 0.0278.
+  /// Brows: dev_remesh_id 0.051 -> 0.042, dev_dense_id 0.080 -> 0.113 (with
+  /// the landmarks kept at 1000, 0.107: the one affine map meets the
+  /// openings rather than the brows, and stage 2's decayed landmarks do not
+  /// take the brows the rest of the way). Bench board of 156 rows: 43 better, 34 worse, mean 0.0360 ->
+  /// 0.0354, worst 0.0670 -> 0.0601. 0: off.
+  double rimAffineWeight = 100;
   /// The four lid landmarks' share of landmarkWeight. The eye openings'
   /// rims already pull the base's lids onto the target's (boundaryWeight),
   /// so a lid landmark adds little where it is right and drags the lid where
