@@ -353,7 +353,7 @@ int main(int argc, char** argv) {
     else if (a == "--motion-scale")
       gTuning.motionScale = v == "similarity" ? MotionScale::Similarity : v == "affine" ? MotionScale::Affine : MotionScale::Auto;
     else {
-      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S] [--eyelid on|off] [--reverse-weight W] [--normal-shot-ratio R]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S] [--eyelid on|off] [--reverse-weight W] [--normal-shot-ratio R] [--landmark-in-plane W] [--closed-in-plane W] [--rim-affine W]\n", argv[0]);
       return 2;
     }
   }
