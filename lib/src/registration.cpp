@@ -4,6 +4,8 @@
 //   sum_base   |n_c . (A B_i - c_i)|^2                  (base -> closest target point, point to plane)
 // + sum_target |n_j . (A b_j - T_j)|^2                  (target -> closest base point, point to plane)
 // + sum_landmarks (A B_l - T_l)^T W (A B_l - T_l)       (W: strong across the face, decaying in depth)
+// + sum_rims  (A B_r - t_r)^T P (A B_r - t_r)           (t_r: closest point of the target's rim on
+//                                                         r's side; P: across the face only)
 // Stage 2 then solves for a displacement U_i per base vertex, minimising
 //   alpha * sum_i |U_i - mean of its neighbours' U|^2   (bending stiffness)
 // + sum_base   w_i |B_i + U_i - c_i|^2                  (base -> target: closest point,
