@@ -66,6 +66,7 @@ BoundaryLoops boundaryLoops(size_t n, const std::vector<std::array<int, 3>>& tri
   };
   std::vector<int> onPath(n, -1);
   for (size_t v = 0; v < n; ++v) {
+    if (std::find(used[v].begin(), used[v].end(), 0) == used[v].end()) continue;  // no boundary edge left here
     std::vector<int> path{static_cast<int>(v)};
     onPath[v] = 0;
     for (;;) {

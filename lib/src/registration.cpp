@@ -369,6 +369,16 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   const int total = steps * prm.iterationsPerStep;
   const bool useBoundary = !targetBoundary.empty() && prm.boundaryWeight > 0;
   auto pullsBoundary = [&](size_t i) { return basePulled[i] && baseIndex.boundary()[i]; };
+  // The point of the target's rim on base vertex i's side closest to where
+  // the fit has it, within rimReach of the current matches' rejection
+  // distance; tri < 0 when there is none that near. Stages 1 and 2 both
+  // pull the base's rims so.
+  auto nearRim = [&](size_t i) {
+    SurfaceHit h = targetBoundary.closest(T, X[i], bSide[i]);
+    const double reach = prm.rimReach * reject;
+    if (h.dist2 > reach * reach) h.tri = -1;
+    return h;
+  };
   // Data weight 1 for the pulled vertices and for those off the surface
   // (nothing else holds them). The surface outside the fit area gets a
   // thousandth, holding it where it is: far too little to resist the
@@ -481,9 +491,8 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     if (rims > 0 && useBoundary)
       for (size_t i = 0; i < n; ++i) {
         if (!pullsBoundary(i) || bSide[i] == NoSide) continue;
-        const SurfaceHit h = targetBoundary.closest(T, X[i], bSide[i]);
-        if (h.tri >= 0 && h.dist2 <= prm.rimReach * prm.rimReach * reject * reject)
-          sys.addPoint(hom(B[i]), h.point, rims * acrossPart);
+        const SurfaceHit h = nearRim(i);
+        if (h.tri >= 0) sys.addPoint(hom(B[i]), h.point, rims * acrossPart);
       }
     const Eigen::Matrix<double, 4, 3> A = sys.solve();  // x' = A^T [x; 1]
     AffineMap map{A.topRows<3>().transpose(), A.row(3).transpose()};
@@ -607,12 +616,11 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
         const auto i = static_cast<size_t>(bIn.keyPoints[k]);
         rhs.row(static_cast<Eigen::Index>(i)) += beta * share[k] * (T[static_cast<size_t>(tIn.keyPoints[k])] - B0[i]).transpose();
       }
-      const double rimReach = prm.rimReach * reject;  // reject follows this iteration's matches
       if (useBoundary)
         for (size_t i = 0; i < n; ++i) {
           if (!pullsBoundary(i)) continue;
-          const SurfaceHit h = targetBoundary.closest(T, X[i], bSide[i]);
-          const bool near = h.tri >= 0 && h.dist2 <= rimReach * rimReach;
+          const SurfaceHit h = nearRim(i);  // reject follows this iteration's matches
+          const bool near = h.tri >= 0;
           Vec3 goal = near ? h.point : X[i];
           if (near && hasLipGoal[i]) goal = (1 - prm.lipArcShare) * goal + prm.lipArcShare * lipGoal[i];
           rhs.row(static_cast<Eigen::Index>(i)) += prm.boundaryWeight * (goal - B0[i]).transpose();

@@ -135,8 +135,9 @@ struct RegistrationParams {
   /// Brows: dev_remesh_id 0.051 -> 0.042, dev_dense_id 0.080 -> 0.113 (with
   /// the landmarks kept at 1000, 0.107: the one affine map meets the
   /// openings rather than the brows, and stage 2's decayed landmarks do not
-  /// take the brows the rest of the way). Bench board of 156 rows: 43 better, 34 worse, mean 0.0360 ->
-  /// 0.0354, worst 0.0670 -> 0.0601. 0: off.
+  /// take the brows the rest of the way). Bench board of 156 rows: 43
+  /// better, 34 worse, mean 0.0360 -> 0.0354, worst 0.0670 -> 0.0601.
+  /// 0: off.
   double rimAffineWeight = 100;
   /// The four lid landmarks' share of landmarkWeight. The eye openings'
   /// rims already pull the base's lids onto the target's (boundaryWeight),
