@@ -79,7 +79,14 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   // The openings' rims, once per face: the sides and the eyelid step
   // (closeEyelids, which measures each eye across its lids) both use them.
   const auto baseRims = openingRims(baseCommon_, baseFace, basePieces.representative, baseKeyPoints_);
-  const auto targetRims = openingRims(targetCommon_, targetFace, targetPieces.representative, targetKeyPoints_);
+  // An eye the target has closed over is reopened for the fit where the
+  // closing shows in its surface (closed_eyes.cpp); the pieces below still
+  // see the whole face.
+  const std::vector<std::array<int, 3>> fitFace = reopenClosedEyes(
+      targetCommon_, targetFace, targetPieces.representative, targetKeyPoints_,
+      openingRims(targetCommon_, targetFace, targetPieces.representative, targetKeyPoints_),
+      eyeSizes(baseCommon_, baseKeyPoints_, baseRims));
+  const auto targetRims = openingRims(targetCommon_, fitFace, targetPieces.representative, targetKeyPoints_);
   // Seam sides within 2% of the face length of the openings (3 mm on ICT):
   // the lips and lids are close there, and only there.
   auto sides = [&](const Points& x, const std::vector<std::array<int, 3>>& face, const PieceSplit& pieces,
@@ -95,8 +102,8 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   b.sides = sides(baseCommon_, baseFace, basePieces, baseRims, baseKeyPoints_);
   b.keyPoints = baseKeyPoints_;
   t.positions = &targetCommon_;
-  t.tris = &targetFace;
-  t.sides = sides(targetCommon_, targetFace, targetPieces, targetRims, targetKeyPoints_);
+  t.tris = &fitFace;
+  t.sides = sides(targetCommon_, fitFace, targetPieces, targetRims, targetKeyPoints_);
   t.keyPoints = targetKeyPoints_;
   dropOneSidedSeams(b.sides, t.sides);
   b.lips = baseRims[0];

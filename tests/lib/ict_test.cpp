@@ -12,7 +12,6 @@
 #include <array>
 #include <cmath>
 #include <memory>
-#include <random>
 
 using namespace ft;
 
@@ -34,25 +33,7 @@ const IctBase& ictBase() {
   return b;
 }
 
-// Every landmark and scale point moved to a vertex about 3 mm away (on the
-// ICT base's 146 mm face length, scaled to the target's own).
-Landmarks jittered(const Mesh& target, Landmarks l, unsigned seed) {
-  const auto& P = target.positions;
-  const double r = 3.0 / 146.0 * (P[static_cast<size_t>(l.forehead)] - P[static_cast<size_t>(l.chin)]).norm();
-  std::mt19937 rng(seed);
-  auto move = [&](int v) {
-    std::vector<int> ring;
-    for (size_t u = 0; u < P.size(); ++u) {
-      const double d = (P[u] - P[static_cast<size_t>(v)]).norm();
-      if (d > 0.75 * r && d < 1.25 * r) ring.push_back(static_cast<int>(u));
-    }
-    return ring.empty() ? v : ring[std::uniform_int_distribution<size_t>(0, ring.size() - 1)(rng)];
-  };
-  for (int& v : l.vertex) v = move(v);
-  l.forehead = move(l.forehead);
-  l.chin = move(l.chin);
-  return l;
-}
+using test::jittered;
 
 EvalResult runCase(const std::string& name, const Settings& s, unsigned jitterSeed = 0) {
   const std::string dir = test::ictDir() + "/targets/" + name;
@@ -250,12 +231,12 @@ TEST(IctCoarse, AVeryCoarseEyeCornerTakesTheBasesOpening) {
   }
 }
 
-// dev_moved with both eye openings closed over, each rim fanned to a new
+// A case with both eye openings closed over, each rim fanned to a new
 // vertex at its centre (the bench's closed-eyes): the new vertices have no
 // truth and are not scored. With a jitter seed, its landmarks are then
 // moved as the bench's closed-eyes+noise does. eyeBlink_L, then _R.
-std::array<double, 2> closedEyesBlinks(unsigned jitterSeed) {
-  const std::string dir = test::ictDir() + "/targets/dev_moved";
+std::array<double, 2> closedEyesBlinks(unsigned jitterSeed, const std::string& name = "dev_moved") {
+  const std::string dir = test::ictDir() + "/targets/" + name;
   Mesh target = readMesh(dir + "/neutral.obj");
   Landmarks tl = readLandmarks(dir + "/landmarks.json", target);
   const EvalCase full = loadEvalCase(dir);
@@ -280,7 +261,7 @@ std::array<double, 2> closedEyesBlinks(unsigned jitterSeed) {
     Points pred = setup.transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
     for (size_t v = 0; v < pred.size(); ++v) pred[v] += target.positions[v];
     out[i] = scoreExpression(c, e, truth, pred).eRel;
-    std::printf("dev_moved, eyes closed over, jitter seed %u: %s E_rel %.3f\n", jitterSeed, e.c_str(), out[i]);
+    std::printf("%s, eyes closed over, jitter seed %u: %s E_rel %.3f\n", name.c_str(), jitterSeed, e.c_str(), out[i]);
     ++i;
   }
   return out;
@@ -290,19 +271,31 @@ std::array<double, 2> closedEyesBlinks(unsigned jitterSeed) {
 // triangles closing it, which face across the opening; the final
 // correspondence took the closest point facing that way and gave
 // eyeBlink_L / _R 0.146 / 0.149. It now faces by the triangles the fit
-// covers: 0.120 / 0.126.
+// covers: 0.120 / 0.126 (0.086 / 0.099 since the closings are found and
+// taken out of the fit).
 TEST(IctClosedEyes, TheLidsAroundAClosedOverEyeFaceTheirOwnWay) {
   if (test::ictDir().empty()) GTEST_SKIP() << "../shared/data/ict is absent: real-face E_rel tests skipped";
   for (double e : closedEyesBlinks(0)) EXPECT_LE(e, 0.135);
 }
 
-// Nothing holds the lid of a closed-over eye but its landmarks and the
-// surface, so a lid landmark 3 mm off drags it: at the open eyes' share
-// (0.5) the worst of ten draws, seed 3, gave eyeBlink_L / _R 0.137 / 0.154.
-// At closedLidLandmarkShare (0.25): 0.128 / 0.123.
+// Without a rim, nothing held the lid of a closed-over eye but its
+// landmarks and the surface, so a lid landmark 3 mm off dragged it: at the
+// open eyes' share (0.5) the worst of ten draws, seed 3, gave eyeBlink_L /
+// _R 0.137 / 0.154, at closedLidLandmarkShare (0.25) 0.128 / 0.123. With
+// the eyes reopened for the fit (closed_eyes.cpp): 0.087 / 0.092.
 TEST(IctClosedEyes, AClosedOverEyesLidLandmarksOffBy3mmDragItsLidLess) {
   if (test::ictDir().empty()) GTEST_SKIP() << "../shared/data/ict is absent: real-face E_rel tests skipped";
-  for (double e : closedEyesBlinks(3)) EXPECT_LE(e, 0.14);
+  for (double e : closedEyesBlinks(3)) EXPECT_LE(e, 0.11);
+}
+
+// dev_remesh_id closed over, its key points jittered: over seeds 1 to 10
+// of jittered() its blinks were 0.079 to 0.110 (seed 9's eyeBlink_L the
+// worst) with no rims to hold the lids, and are 0.069 to 0.075 reopened, as
+// with the eyes open (the bench's own draws, closed-eyes+noise, reached
+// 0.480: seed 9, eyeBlink_R, 0.080 now).
+TEST(IctClosedEyes, ClosedOverEyesAreReopenedAndTheWorstNoiseDrawBlinksAsOpen) {
+  if (test::ictDir().empty()) GTEST_SKIP() << "../shared/data/ict is absent: real-face E_rel tests skipped";
+  for (double e : closedEyesBlinks(9, "dev_remesh_id")) EXPECT_LE(e, 0.10);
 }
 
 // A shared case stretched 1.2x along one of its file's axes, about its

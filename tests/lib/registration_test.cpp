@@ -64,22 +64,8 @@ Settings registration() {
 
 }  // namespace
 
-namespace {
-
-std::vector<int> keyPoints(const Landmarks& l) {
-  std::vector<int> k(l.vertex.begin(), l.vertex.end());
-  k.push_back(l.forehead);
-  k.push_back(l.chin);
-  return k;
-}
-
-std::vector<int> identity(size_t n) {
-  std::vector<int> r(n);
-  for (size_t i = 0; i < n; ++i) r[i] = static_cast<int>(i);
-  return r;
-}
-
-}  // namespace
+using test::identity;
+using test::keyPoints;
 
 TEST(OpeningSides, TheMouthsRimsGetOppositeSidesUpToTheReach) {
   const int nx = 30, ny = 36;

@@ -117,4 +117,35 @@ Landmarks permuted(const Landmarks& l, const std::vector<int>& perm) {
   return out;
 }
 
+std::vector<int> keyPoints(const Landmarks& l) {
+  std::vector<int> k(l.vertex.begin(), l.vertex.end());
+  k.push_back(l.forehead);
+  k.push_back(l.chin);
+  return k;
+}
+
+std::vector<int> identity(size_t n) {
+  std::vector<int> r(n);
+  for (size_t i = 0; i < n; ++i) r[i] = static_cast<int>(i);
+  return r;
+}
+
+Landmarks jittered(const Mesh& target, Landmarks l, unsigned seed) {
+  const auto& P = target.positions;
+  const double r = 3.0 / 146.0 * (P[static_cast<size_t>(l.forehead)] - P[static_cast<size_t>(l.chin)]).norm();
+  std::mt19937 rng(seed);
+  auto move = [&](int v) {
+    std::vector<int> ring;
+    for (size_t u = 0; u < P.size(); ++u) {
+      const double d = (P[u] - P[static_cast<size_t>(v)]).norm();
+      if (d > 0.75 * r && d < 1.25 * r) ring.push_back(static_cast<int>(u));
+    }
+    return ring.empty() ? v : ring[std::uniform_int_distribution<size_t>(0, ring.size() - 1)(rng)];
+  };
+  for (int& v : l.vertex) v = move(v);
+  l.forehead = move(l.forehead);
+  l.chin = move(l.chin);
+  return l;
+}
+
 }  // namespace ft::test

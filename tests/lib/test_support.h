@@ -55,6 +55,18 @@ void expectInputError(F f, const std::string& file, const std::string& part) {
   }
 }
 
+/// The 14 landmarks' vertices, then the forehead and chin scale points, as
+/// the registration's key points are ordered.
+std::vector<int> keyPoints(const Landmarks& l);
+
+/// 0..n-1: every vertex its own representative (a mesh without UV seams).
+std::vector<int> identity(size_t n);
+
+/// Every landmark and scale point moved to a vertex about 3 mm away (on the
+/// ICT base's 146 mm face length, scaled to the target's own): the bench's
+/// landmark noise, drawn by `seed`.
+Landmarks jittered(const Mesh& target, Landmarks l, unsigned seed);
+
 /// A random permutation of 0..n-1 (fixed seed).
 std::vector<int> permutation(size_t n, unsigned seed);
 
