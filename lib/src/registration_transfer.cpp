@@ -82,11 +82,21 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   // An eye the target has closed over is reopened for the fit where the
   // closing shows in its surface (closed_eyes.cpp); the pieces below still
   // see the whole face.
-  const std::vector<std::array<int, 3>> fitFace = reopenClosedEyes(
-      targetCommon_, targetFace, targetPieces.representative, targetKeyPoints_,
-      openingRims(targetCommon_, targetFace, targetPieces.representative, targetKeyPoints_),
-      eyeSizes(baseCommon_, baseKeyPoints_, baseRims));
+  const auto closedRims = openingRims(targetCommon_, targetFace, targetPieces.representative, targetKeyPoints_);
+  const std::vector<std::array<int, 3>> fitFace =
+      reopenClosedEyes(targetCommon_, targetFace, targetPieces.representative, targetKeyPoints_, closedRims,
+                       eyeSizes(baseCommon_, baseKeyPoints_, baseRims));
   const auto targetRims = openingRims(targetCommon_, fitFace, targetPieces.representative, targetKeyPoints_);
+  for (size_t e = 0; e < 2; ++e) {
+    if (!closedRims[e + 1].upper.empty() || baseRims[e + 1].upper.empty()) continue;
+    const std::string eye = targetName_ + ": the " + (e == 0 ? "right" : "left") + " eye is closed over; ";
+    if (!targetRims[e + 1].upper.empty())
+      notes_.push_back(eye + "its closing shows in the surface and is left out of the fit, so that the lid margins "
+                             "hold the lids");
+    else
+      notes_.push_back(eye + "no closing shows in its surface, so its lid landmarks place the lids: place them "
+                             "on the lid margins with care");
+  }
   // Seam sides within 2% of the face length of the openings (3 mm on ICT):
   // the lips and lids are close there, and only there.
   auto sides = [&](const Points& x, const std::vector<std::array<int, 3>>& face, const PieceSplit& pieces,

@@ -196,3 +196,21 @@ TEST(ClosedEyes, AClosedHeadWithItsLandmarksOffBlinksNearlyAsTheOpenOne) {
   std::printf("coarse demo target closed over, landmarks 3 mm off: worst eyeBlink_R E_rel %.3f\n", worst);
   EXPECT_LE(worst, 0.12);
 }
+
+// The setup says what it did with a closed-over eye, for the CLI's notes.
+TEST(ClosedEyes, TheSetupNotesWhetherAClosedEyeWasReopened) {
+  const BaseModel& b = demoBase();
+  const Landmarks& l = demoLandmarks();
+  auto notesOf = [&](const Mesh& target) {
+    const TransferSetup setup(b.neutral, l, target, l, Settings{});
+    std::string all;
+    for (const auto& n : setup.notes()) all += n + "\n";
+    return all;
+  };
+  const std::string inset = notesOf(insetClosedRightEye(b.neutral, l));
+  EXPECT_NE(inset.find("the right eye is closed over; its closing shows in the surface"), std::string::npos) << inset;
+  EXPECT_EQ(inset.find("the left eye is closed over"), std::string::npos) << inset;
+  const std::string flush = notesOf(flushClosedRightEye());
+  EXPECT_NE(flush.find("the right eye is closed over; no closing shows in its surface"), std::string::npos) << flush;
+  EXPECT_EQ(notesOf(b.neutral).find("closed over"), std::string::npos);
+}
