@@ -15,7 +15,7 @@ add_library(facetransfer_core STATIC
   src/obj_io.cpp
   src/obj_sequence.cpp
   src/opening_sides.cpp
-  src/closed_eyes.cpp
+  src/closed_openings.cpp
   src/parallel.cpp
   src/point_cache.cpp
   src/progress.cpp

@@ -79,23 +79,24 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   // The openings' rims, once per face: the sides and the eyelid step
   // (closeEyelids, which measures each eye across its lids) both use them.
   const auto baseRims = openingRims(baseCommon_, baseFace, basePieces.representative, baseKeyPoints_);
-  // An eye the target has closed over is reopened for the fit where the
-  // closing shows in its surface (closed_eyes.cpp); the pieces below still
-  // see the whole face.
+  // An opening the target has closed over is reopened for the fit where
+  // the closing shows in its surface (closed_openings.cpp); the pieces
+  // below still see the whole face.
   const auto closedRims = openingRims(targetCommon_, targetFace, targetPieces.representative, targetKeyPoints_);
   const std::vector<std::array<int, 3>> fitFace =
-      reopenClosedEyes(targetCommon_, targetFace, targetPieces.representative, targetKeyPoints_, closedRims,
-                       eyeSizes(baseCommon_, baseKeyPoints_, baseRims));
+      reopenClosedOpenings(targetCommon_, targetFace, targetPieces.representative, targetKeyPoints_, closedRims,
+                           openingSizes(baseCommon_, baseKeyPoints_, baseRims));
   const auto targetRims = openingRims(targetCommon_, fitFace, targetPieces.representative, targetKeyPoints_);
-  for (size_t e = 0; e < 2; ++e) {
-    if (!closedRims[e + 1].upper.empty() || baseRims[e + 1].upper.empty()) continue;
-    const std::string eye = targetName_ + ": the " + (e == 0 ? "right" : "left") + " eye is closed over; ";
-    if (!targetRims[e + 1].upper.empty())
-      notes_.push_back(eye + "its closing shows in the surface and is left out of the fit, so that the lid margins "
-                             "hold the lids");
+  for (size_t o = 0; o < 3; ++o) {
+    if (!closedRims[o].upper.empty() || baseRims[o].upper.empty()) continue;
+    const char* name[3] = {"the mouth", "the right eye", "the left eye"};
+    const std::string what = targetName_ + ": " + name[o] + " is closed over; ";
+    if (!targetRims[o].upper.empty())
+      notes_.push_back(what + "its closing shows in the surface and is left out of the fit, so that its rims hold " +
+                       (o == 0 ? "the lips" : "the lids"));
     else
-      notes_.push_back(eye + "no closing shows in its surface, so its lid landmarks place the lids: place them "
-                             "on the lid margins with care");
+      notes_.push_back(what + "no closing shows in its surface, so its two landmarks alone place " +
+                       (o == 0 ? "the lips" : "the lids") + ": place them with care");
   }
   // Seam sides within 2% of the face length of the openings (3 mm on ICT):
   // the lips and lids are close there, and only there.

@@ -282,7 +282,7 @@ TEST(IctClosedEyes, TheLidsAroundAClosedOverEyeFaceTheirOwnWay) {
 // landmarks and the surface, so a lid landmark 3 mm off dragged it: at the
 // open eyes' share (0.5) the worst of ten draws, seed 3, gave eyeBlink_L /
 // _R 0.137 / 0.154, at closedLidLandmarkShare (0.25) 0.128 / 0.123. With
-// the eyes reopened for the fit (closed_eyes.cpp): 0.087 / 0.092.
+// the eyes reopened for the fit (closed_openings.cpp): 0.087 / 0.092.
 TEST(IctClosedEyes, AClosedOverEyesLidLandmarksOffBy3mmDragItsLidLess) {
   if (test::ictDir().empty()) GTEST_SKIP() << "../shared/data/ict is absent: real-face E_rel tests skipped";
   for (double e : closedEyesBlinks(3)) EXPECT_LE(e, 0.11);
@@ -296,6 +296,52 @@ TEST(IctClosedEyes, AClosedOverEyesLidLandmarksOffBy3mmDragItsLidLess) {
 TEST(IctClosedEyes, ClosedOverEyesAreReopenedAndTheWorstNoiseDrawBlinksAsOpen) {
   if (test::ictDir().empty()) GTEST_SKIP() << "../shared/data/ict is absent: real-face E_rel tests skipped";
   for (double e : closedEyesBlinks(9, "dev_remesh_id")) EXPECT_LE(e, 0.10);
+}
+
+// A case with its mouth closed over (the bench's closed-mouth), its key
+// points maybe jittered: pooled E_rel over all its expressions, scored on
+// its own vertices.
+double closedMouthPooled(const std::string& name, unsigned jitterSeed) {
+  const std::string dir = test::ictDir() + "/targets/" + name;
+  Mesh target = readMesh(dir + "/neutral.obj");
+  Landmarks tl = readLandmarks(dir + "/landmarks.json", target);
+  const EvalCase full = loadEvalCase(dir);
+  EvalCase c = full;
+  const auto at = [&](int l) { return target.positions[static_cast<size_t>(tl.vertex[static_cast<size_t>(l)])]; };
+  const double faceLength =
+      (target.positions[static_cast<size_t>(tl.forehead)] - target.positions[static_cast<size_t>(tl.chin)]).norm();
+  const size_t scored = target.vertexCount();
+  EXPECT_TRUE(bench::closeOpening(target, 0.5 * (at(lm::UpperLip) + at(lm::LowerLip)), 0.12 * faceLength));
+  if (jitterSeed) tl = jittered(target, tl, jitterSeed);
+  c.neutral = target.positions;
+  c.mask.resize(target.vertexCount(), 0);
+  const IctBase& b = ictBase();
+  const TransferSetup setup(b.base.neutral, b.lms, target, tl, registrationSettings());
+  double err = 0, motion = 0;
+  for (const auto& e : full.expressions) {
+    Points truth = full.truth(e);
+    for (size_t v = scored; v < target.vertexCount(); ++v) truth.push_back(target.positions[v]);
+    Points pred = setup.transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
+    for (size_t v = 0; v < pred.size(); ++v) pred[v] += target.positions[v];
+    const EvalRow r = scoreExpression(c, e, truth, pred);
+    err += r.sumErr;
+    motion += r.sumMotion;
+  }
+  std::printf("%s, mouth closed over, jitter seed %u: pooled E_rel %.4f\n", name.c_str(), jitterSeed, err / motion);
+  return err / motion;
+}
+
+// With its mouth closed over, a face had no rims to hold stage 1 and
+// landmark noise slid the whole fit, as before the rims held it: the bench's
+// closed-mouth + noise on dev_remesh_id rose from 0.0279 to 0.0584 (seed 9),
+// and jittered() here by up to 0.0069 (seed 4; seed 7 0.0064). The mouth's
+// closing is now found and left out of the fit: clean 0.0266, seeds 4 and
+// 7 within 0.0007 and 0.0015 of it.
+TEST(IctClosedMouth, AClosedMouthsLandmarkNoiseBarelyMovesTheResult) {
+  if (test::ictDir().empty()) GTEST_SKIP() << "../shared/data/ict is absent: real-face E_rel tests skipped";
+  const double clean = closedMouthPooled("dev_remesh_id", 0);
+  EXPECT_LT(clean, 0.0275);
+  for (unsigned seed : {4u, 7u}) EXPECT_LT(closedMouthPooled("dev_remesh_id", seed) - clean, 0.003) << seed;
 }
 
 // A shared case stretched 1.2x along one of its file's axes, about its

@@ -52,27 +52,30 @@ struct OpeningRims {
 std::array<OpeningRims, 3> openingRims(const Points& positions, const std::vector<std::array<int, 3>>& tris,
                                        const std::vector<int>& representative, const std::vector<int>& keyPoints);
 
-/// An eye opening's size: corner to corner as a share of the face length
+/// An opening's size: corner to corner as a share of the face length
 /// (forehead to chin), and the area of its loop fanned from its centre as a
-/// share of the length squared; zero for an eye the face has no opening for.
-struct EyeSize {
+/// share of the length squared; zero for an opening the face does not have.
+/// The mouth, the right eye, the left eye.
+struct OpeningSize {
   double width = 0, area = 0;
 };
-std::array<EyeSize, 2> eyeSizes(const Points& positions, const std::vector<int>& keyPoints,
-                                const std::array<OpeningRims, 3>& rims);
+std::array<OpeningSize, 3> openingSizes(const Points& positions, const std::vector<int>& keyPoints,
+                                        const std::array<OpeningRims, 3>& rims);
 
-/// The face's triangles without the patches that close over an eye
-/// (lib/src/closed_eyes.cpp): for each eye `rims` has no opening for, a
-/// patch grown from the middle of its lid landmarks over triangles that face
-/// the way it does, kept only where it stays interior and within 15% of the
-/// face length, is between half and twice as wide as the base's eye and
-/// spans at least half its area. Without one, the triangles as given. Its
-/// outline is then the eye's boundary loop for openingRims.
-std::vector<std::array<int, 3>> reopenClosedEyes(const Points& positions, const std::vector<std::array<int, 3>>& tris,
-                                                 const std::vector<int>& representative,
-                                                 const std::vector<int>& keyPoints,
-                                                 const std::array<OpeningRims, 3>& rims,
-                                                 const std::array<EyeSize, 2>& baseEyes);
+/// The face's triangles without the patches that close over its openings
+/// (lib/src/closed_openings.cpp): for each opening `rims` lacks and the base
+/// has, a patch grown from the middle of its two landmarks over triangles
+/// that face the way it does, kept only where it stays interior and within
+/// 0.9 of the base opening's width, is between half and twice that width
+/// and spans at least half the base opening's area. Without one, the
+/// triangles as given. Its outline is then the opening's boundary loop for
+/// openingRims.
+std::vector<std::array<int, 3>> reopenClosedOpenings(const Points& positions,
+                                                     const std::vector<std::array<int, 3>>& tris,
+                                                     const std::vector<int>& representative,
+                                                     const std::vector<int>& keyPoints,
+                                                     const std::array<OpeningRims, 3>& rims,
+                                                     const std::array<OpeningSize, 3>& base);
 
 /// An opening's middle: the centre of its loop by length, so that neither
 /// mesh's spacing of vertices along the rims moves it. None for an opening

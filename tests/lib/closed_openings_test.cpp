@@ -1,6 +1,8 @@
-// Closed-over eyes reopened for the fit (closed_eyes.cpp): the patch that
-// closes an eye is found from the surface, whatever the lid landmarks say,
-// and a closing that does not show in the surface is left alone.
+// Closed-over openings reopened for the fit (closed_openings.cpp): the patch
+// that closes an eye is found from the surface, whatever the landmarks say,
+// and a closing that does not show in the surface is left alone. (The
+// demo's mouth is a slit with its lips together, which no fan closes well;
+// the closed mouth is tested on the ICT heads, ict_test.cpp.)
 #include "facetransfer/base_model.h"
 #include "facetransfer/eval.h"
 #include "facetransfer/io.h"
@@ -47,25 +49,27 @@ Mesh flushClosedRightEye() {
   return m;
 }
 
-// The same with a lid margin first, as real lids have (ICT's turn in by 66
-// degrees or more): each rim vertex gets a copy 3 mm back into the head, a
-// strip of quads joins the two rings, and the inner ring is fanned over.
-// The demo's meshes are in cm. `rimCopies`: the first inner ring vertex.
-Mesh insetClosedRightEye(Mesh m, const Landmarks& l, size_t* rimCopies = nullptr) {
-  const Vec3 middle = rightEyeMiddle(m, l);
-  // The eye's boundary edges, directed as their triangle has them.
+// An opening's rim (its boundary edges within `radius` of `middle`) given
+// a margin first, as real lids have: each rim vertex gets a copy 3 mm back
+// into the head, a strip of quads joins the two rings (the margin turns in
+// by 90 degrees), and the inner ring is fanned over. The demo's meshes are
+// in cm. `rimCopies`: the first inner ring vertex.
+Mesh insetClosed(Mesh m, const Vec3& middle, double radius, size_t* rimCopies = nullptr) {
+  // The opening's boundary edges, directed as their triangle has them.
   std::set<std::pair<int, int>> directed;
   for (const auto& t : triangulate(m).tris)
     for (int k = 0; k < 3; ++k) directed.insert({t[static_cast<size_t>(k)], t[static_cast<size_t>((k + 1) % 3)]});
   std::vector<std::pair<int, int>> rim;
   for (const auto& [a, b] : directed)
-    if (!directed.count({b, a}) && (m.positions[static_cast<size_t>(a)] - middle).norm() < 2.0) rim.emplace_back(a, b);
-  if (rim.size() < 8) throw std::runtime_error("the demo's right eye has no opening to inset");
+    if (!directed.count({b, a}) && (m.positions[static_cast<size_t>(a)] - middle).norm() < radius) rim.emplace_back(a, b);
+  if (rim.size() < 8) throw std::runtime_error("the demo has no opening to inset there");
   // Out of the head: the way a cover over the opening would face.
   Vec3 out = Vec3::Zero();
   for (const auto& [a, b] : rim)
     out += (m.positions[static_cast<size_t>(a)] - m.positions[static_cast<size_t>(b)]).cross(middle - m.positions[static_cast<size_t>(b)]);
   out.normalize();
+  // The demo faces +z: "back into the head" must be -z.
+  if (!(out.z() > 0)) throw std::runtime_error("the opening's cover should face the front");
   std::map<int, int> copy;
   if (rimCopies) *rimCopies = m.vertexCount();
   for (const auto& [a, b] : rim) {
@@ -76,21 +80,26 @@ Mesh insetClosedRightEye(Mesh m, const Landmarks& l, size_t* rimCopies = nullptr
       }
     m.addPolygon({b, a, copy[a], copy[b]});
   }
-  if (!bench::closeOpening(m, middle - 0.3 * out, 1.5)) throw std::runtime_error("the inset eye did not close");
+  if (!bench::closeOpening(m, middle - 0.3 * out, radius)) throw std::runtime_error("the inset opening did not close");
   return m;
 }
 
-std::array<EyeSize, 2> baseEyes() {
+// The right eye so: its margin turns in by 90 degrees (ICT's: 66 or more).
+Mesh insetClosedRightEye(const Mesh& m, const Landmarks& l, size_t* rimCopies = nullptr) {
+  return insetClosed(m, rightEyeMiddle(m, l), 2.0, rimCopies);
+}
+
+std::array<OpeningSize, 3> baseOpenings() {
   const Mesh& m = demoBase().neutral;
   const auto keys = test::keyPoints(demoLandmarks());
-  return eyeSizes(m.positions, keys, openingRims(m.positions, triangulate(m).tris, test::identity(m.vertexCount()), keys));
+  return openingSizes(m.positions, keys, openingRims(m.positions, triangulate(m).tris, test::identity(m.vertexCount()), keys));
 }
 
 std::vector<std::array<int, 3>> reopened(const Mesh& m, const Landmarks& l) {
   const auto tris = triangulate(m).tris;
   const auto rep = test::identity(m.vertexCount());
   const auto keys = test::keyPoints(l);
-  return reopenClosedEyes(m.positions, tris, rep, keys, openingRims(m.positions, tris, rep, keys), baseEyes());
+  return reopenClosedOpenings(m.positions, tris, rep, keys, openingRims(m.positions, tris, rep, keys), baseOpenings());
 }
 
 // The vertex nearest p.

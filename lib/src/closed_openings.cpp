@@ -1,4 +1,5 @@
-// Closed-over eyes reopened for the fit (issue 7: blinks on every target).
+// Closed-over openings reopened for the fit (issue 7: blinks and landmark
+// noise on every target).
 //
 // A head whose eye openings are closed over by triangles (scanned heads,
 // some game heads, the bench's closed-eyes) has no rim to hold its lids, so
@@ -16,6 +17,12 @@
 // closing continues the lids without a fold (the demo head's, flush with its
 // lids) or a coarse mesh's triangles straddle the fold (the bench's
 // closed-eyes + coarse-even), no patch qualifies and the eye stays closed.
+//
+// A closed mouth the same: its closing (ICT: within 63 degrees of its mean,
+// the lips around it 111 or more away; the mouth wraps further round the
+// face than an eye) is taken out too. Without it, stage 1 had no rims to
+// hold the fit and landmark noise slid it as before they did: closed-mouth
+// + noise, seeds 1 to 10, dev_remesh_id 0.0279 clean to 0.0584 (seed 9).
 #include "facetransfer/registration.h"
 
 #include "facetransfer/landmarks.h"
@@ -29,12 +36,22 @@ namespace ft {
 namespace {
 
 constexpr size_t kForehead = 14, kChin = 15;
-// A closing triangle faces within this of the patch's mean normal (ICT: 43
-// degrees at most; the lid next to it 66 or more).
-constexpr double kFacingDeg = 55;
-// How far from the eye's middle a patch may reach, and where seeds are
-// taken, as shares of the face length (ICT: an eye is ~0.17 wide).
-constexpr double kPatchReach = 0.15, kSeedReach = 0.08;
+// A closing triangle faces within this of the patch's mean normal: the
+// mouth's, then the eyes' (ICT: 63 and 43 degrees at most; the lips next
+// to it 111 or more, the lids 66 or more).
+constexpr double kFacingDeg[3] = {85, 55, 55};
+// Every triangle across a closing's outline faces at least this far from
+// its mean (ICT: lips 107 degrees or more, lids 66 or more; a patch stuck
+// part way across dev_dense_id's mouth, or one across its mouth decimated by
+// quadric error, 87 and 91).
+constexpr double kFoldDeg[3] = {100, 60, 60};
+// How far from the opening's middle a patch may reach, as a share of the
+// base opening's width (ICT: an eye is 0.168 of the face length wide), and
+// where seeds are taken, as a share of the face length: the mouth's, then
+// the eyes'. The lip landmarks sit on the lips' outer edges, in front of the
+// mouth's closing (dev_dense_id: 1.2 cm, 0.08, from the nearest closing
+// triangle's centre); the lid landmarks on the lid margins.
+constexpr double kPatchReach = 0.9, kSeedReach[3] = {0.12, 0.08, 0.08};
 constexpr int kMaxSeeds = 64;
 // A closing spans at least this share of the base's opening (ICT: 0.84 to
 // 1.02 of it; lid strips 0.27 or less).
@@ -42,14 +59,14 @@ constexpr double kLeastArea = 0.5;
 
 }  // namespace
 
-std::array<EyeSize, 2> eyeSizes(const Points& x, const std::vector<int>& keyPoints,
-                                const std::array<OpeningRims, 3>& rims) {
-  std::array<EyeSize, 2> out{};
+std::array<OpeningSize, 3> openingSizes(const Points& x, const std::vector<int>& keyPoints,
+                                        const std::array<OpeningRims, 3>& rims) {
+  std::array<OpeningSize, 3> out{};
   if (keyPoints.size() <= kChin) return out;
   const double faceLength =
       (x[static_cast<size_t>(keyPoints[kForehead])] - x[static_cast<size_t>(keyPoints[kChin])]).norm();
-  for (size_t e = 0; e < 2; ++e) {
-    const OpeningRims& r = rims[e + 1];
+  for (size_t o = 0; o < 3; ++o) {
+    const OpeningRims& r = rims[o];
     if (r.upper.empty() || r.lower.empty() || r.corners[0] < 0 || r.corners[1] < 0 || !(faceLength > 0)) continue;
     // The loop: one corner, the upper rim, the other corner, the lower rim back.
     std::vector<int> loop{r.corners[0]};
@@ -59,22 +76,22 @@ std::array<EyeSize, 2> eyeSizes(const Points& x, const std::vector<int>& keyPoin
     Vec3 g = Vec3::Zero();
     for (int v : loop) g += x[static_cast<size_t>(v)];
     g /= static_cast<double>(loop.size());
-    double area = 0;  // of the fan from its centre, as the bench closes an eye
+    double area = 0;  // of the fan from its centre, as the bench closes an opening
     for (size_t i = 0; i < loop.size(); ++i)
       area += 0.5 * (x[static_cast<size_t>(loop[i])] - g).cross(x[static_cast<size_t>(loop[(i + 1) % loop.size()])] - g).norm();
-    out[e].width = (x[static_cast<size_t>(r.corners[0])] - x[static_cast<size_t>(r.corners[1])]).norm() / faceLength;
-    out[e].area = area / (faceLength * faceLength);
+    out[o].width = (x[static_cast<size_t>(r.corners[0])] - x[static_cast<size_t>(r.corners[1])]).norm() / faceLength;
+    out[o].area = area / (faceLength * faceLength);
   }
   return out;
 }
 
-std::vector<std::array<int, 3>> reopenClosedEyes(const Points& x, const std::vector<std::array<int, 3>>& tris,
-                                                 const std::vector<int>& representative,
-                                                 const std::vector<int>& keyPoints,
-                                                 const std::array<OpeningRims, 3>& rims,
-                                                 const std::array<EyeSize, 2>& baseEyes) {
-  const auto closed = [&](size_t e) { return rims[e + 1].upper.empty() && rims[e + 1].lower.empty() && baseEyes[e].width > 0; };
-  if (keyPoints.size() <= kChin || (!closed(0) && !closed(1))) return tris;
+std::vector<std::array<int, 3>> reopenClosedOpenings(const Points& x, const std::vector<std::array<int, 3>>& tris,
+                                                     const std::vector<int>& representative,
+                                                     const std::vector<int>& keyPoints,
+                                                     const std::array<OpeningRims, 3>& rims,
+                                                     const std::array<OpeningSize, 3>& base) {
+  const auto closed = [&](size_t o) { return rims[o].upper.empty() && rims[o].lower.empty() && base[o].width > 0; };
+  if (keyPoints.size() <= kChin || (!closed(0) && !closed(1) && !closed(2))) return tris;
   const auto at = [&](int k) { return x[static_cast<size_t>(keyPoints[static_cast<size_t>(k)])]; };
   const double faceLength = (at(kForehead) - at(kChin)).norm();
   if (!(faceLength > 0)) return tris;
@@ -124,21 +141,23 @@ std::vector<std::array<int, 3>> reopenClosedEyes(const Points& x, const std::vec
     i = j;
   }
 
-  const double cosFacing = std::cos(kFacingDeg * M_PI / 180.0);
   std::vector<char> removed(nt, 0);
-  const std::array<int, 2> lids[] = {{lm::UpperRightEyelid, lm::LowerRightEyelid},
-                                     {lm::UpperLeftEyelid, lm::LowerLeftEyelid}};
-  for (size_t e = 0; e < 2; ++e) {
-    if (!closed(e)) continue;  // open, or the base has none
-    const Vec3 middle = 0.5 * (at(lids[e][0]) + at(lids[e][1]));
-    // Seeds: the triangles nearest the eye's middle. The landmarks may be a
-    // few mm off it, and a seed on the lid grows a patch that runs away or a
+  const std::array<int, 2> sides[] = {{lm::UpperLip, lm::LowerLip},
+                                      {lm::UpperRightEyelid, lm::LowerRightEyelid},
+                                      {lm::UpperLeftEyelid, lm::LowerLeftEyelid}};
+  for (size_t o = 0; o < 3; ++o) {
+    if (!closed(o)) continue;  // open, or the base has none
+    const double cosFacing = std::cos(kFacingDeg[o] * M_PI / 180.0), cosFold = std::cos(kFoldDeg[o] * M_PI / 180.0);
+    const double reach = kPatchReach * base[o].width * faceLength;
+    const Vec3 middle = 0.5 * (at(sides[o][0]) + at(sides[o][1]));
+    // Seeds: the triangles nearest the opening's middle. The landmarks may be
+    // a few mm off it, and a seed on the lid grows a patch that runs away or a
     // strip of lid between two folds, so every seed within reach that no
     // patch holds yet is tried (up to kMaxSeeds).
     std::vector<std::pair<double, int>> seeds;
     for (size_t t = 0; t < nt; ++t) {
       const double d = (centre[t] - middle).norm();
-      if (d < kSeedReach * faceLength && !removed[t]) seeds.emplace_back(d, static_cast<int>(t));
+      if (d < kSeedReach[o] * faceLength && !removed[t]) seeds.emplace_back(d, static_cast<int>(t));
     }
     std::sort(seeds.begin(), seeds.end());
     std::vector<char> tried(nt, 0);
@@ -172,7 +191,7 @@ std::vector<std::array<int, 3>> reopenClosedEyes(const Points& x, const std::vec
         tried[ti] = 1;
         p.push_back(t);
         sum += normal[ti] * area[ti];
-        if ((centre[ti] - middle).norm() > kPatchReach * faceLength) escaped = true;
+        if ((centre[ti] - middle).norm() > reach) escaped = true;
         for (int u : across[ti]) {
           // A closing patch is interior: it meets no edge of the mesh.
           if (u < 0) escaped = true;
@@ -182,7 +201,7 @@ std::vector<std::array<int, 3>> reopenClosedEyes(const Points& x, const std::vec
       }
       if (escaped || p.size() < 3) continue;
       // Its outline must close (every outline vertex on two outline edges),
-      // and it must be about as wide as the base's eye and span about as
+      // and it must be about as wide as the base's opening and span about as
       // much: a strip of lid between two folds can be as wide, but on the
       // ICT heads spans a quarter of the closing or less. The largest wins.
       std::vector<std::pair<int, int>> outline;
@@ -201,15 +220,27 @@ std::vector<std::array<int, 3>> reopenClosedEyes(const Points& x, const std::vec
         if (i + 1 >= ends.size() || ends[i] != ends[i + 1] || (i + 2 < ends.size() && ends[i + 2] == ends[i]))
           simple = false;
       if (!simple) continue;
+      // And a fold all round: every triangle across the outline faces at
+      // least kFoldDeg away from the patch (a patch stuck part way across a
+      // closing, or one a decimation has cut across, meets some triangle
+      // that faces its way).
+      Vec3 mean = Vec3::Zero();
+      for (int t : p) mean += normal[static_cast<size_t>(t)] * area[static_cast<size_t>(t)];
+      mean.normalize();
+      bool folded = true;
+      for (int t : p)
+        for (int u : across[static_cast<size_t>(t)])
+          if (u >= 0 && !in[static_cast<size_t>(u)] && normal[static_cast<size_t>(u)].dot(mean) > cosFold) folded = false;
+      if (!folded) continue;
       double width = 0;
       for (size_t i = 0; i < ends.size(); i += 2)
         for (size_t j = i + 2; j < ends.size(); j += 2)
           width = std::max(width, (x[static_cast<size_t>(ends[i])] - x[static_cast<size_t>(ends[j])]).norm());
       const double share = width / faceLength;
-      if (share < 0.5 * baseEyes[e].width || share > 2.0 * baseEyes[e].width) continue;
+      if (share < 0.5 * base[o].width || share > 2.0 * base[o].width) continue;
       double a = 0;
       for (int t : p) a += area[static_cast<size_t>(t)];
-      if (a < kLeastArea * baseEyes[e].area * faceLength * faceLength || a <= foundArea) continue;
+      if (a < kLeastArea * base[o].area * faceLength * faceLength || a <= foundArea) continue;
       foundArea = a;
       found = std::move(p);
     }
