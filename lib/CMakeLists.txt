@@ -16,6 +16,7 @@ add_library(facetransfer_core STATIC
   src/obj_sequence.cpp
   src/opening_sides.cpp
   src/closed_openings.cpp
+  src/min_cut.cpp
   src/parallel.cpp
   src/point_cache.cpp
   src/progress.cpp
@@ -37,12 +38,14 @@ target_include_directories(facetransfer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_compile_options(facetransfer_core PRIVATE -Wall -Wextra)
 # OpenMesh's own headers trip this warning when its readers are instantiated.
 set_source_files_properties(src/mesh_io.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+# Boost's max-flow the same, in the one file that uses it.
+set_source_files_properties(src/min_cut.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 target_include_directories(facetransfer_core PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(facetransfer_core
   PUBLIC Eigen3::Eigen Threads::Threads ${CHOLMOD_LIBRARY}
-  PRIVATE OpenMeshCore nanoflann::nanoflann TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+  PRIVATE Boost::headers OpenMeshCore nanoflann::nanoflann TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 # CGAL only where it is used: it brings -frounding-math and ~12 s compiles.
 add_library(facetransfer_cgal OBJECT src/regions_exact.cpp)
 target_include_directories(facetransfer_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)

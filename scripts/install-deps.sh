@@ -6,7 +6,7 @@
 set -euo pipefail
 pkgs=(cmake g++ ninja-build pkg-config libvtk9-dev libvtk9-qt-dev qtbase5-dev libqt5svg5-dev
       libopenmesh-dev libcgal-dev libnanoflann-dev libgtest-dev libtinygltf-dev nlohmann-json3-dev
-      libeigen3-dev libsuitesparse-dev libcli11-dev xvfb xauth libgl1-mesa-dri imagemagick
+      libeigen3-dev libsuitesparse-dev libcli11-dev libboost-dev xvfb xauth libgl1-mesa-dri imagemagick
       help2man librsvg2-bin
       dpkg-dev file lintian desktop-file-utils appstream shared-mime-info x11-utils
       clang libclang-rt-14-dev)  # clang + its runtime libraries: libFuzzer, ASan, UBSan (fuzz/)

@@ -22,18 +22,6 @@ using namespace ft;
 
 namespace {
 
-std::string demo() { return test::sourceDir() + "/data/demo"; }
-
-const BaseModel& demoBase() {
-  static const BaseModel b = loadBaseObjFolder(demo() + "/base/neutral.obj", demo() + "/base/shapes");
-  return b;
-}
-
-const Landmarks& demoLandmarks() {
-  static const Landmarks l = readLandmarks(demo() + "/base/landmarks.json", demoBase().neutral);
-  return l;
-}
-
 Vec3 rightEyeMiddle(const Mesh& m, const Landmarks& l) {
   return 0.5 * (m.positions[static_cast<size_t>(l.vertex[lm::UpperRightEyelid])] +
                 m.positions[static_cast<size_t>(l.vertex[lm::LowerRightEyelid])]);
@@ -43,8 +31,8 @@ Vec3 rightEyeMiddle(const Mesh& m, const Landmarks& l) {
 // centre, as the bench's closed-eyes does. The demo's lids end flush with
 // the opening, so this closing continues them without a fold.
 Mesh flushClosedRightEye() {
-  Mesh m = demoBase().neutral;
-  if (!bench::closeOpening(m, rightEyeMiddle(m, demoLandmarks()), 1.5))
+  Mesh m = test::demoBase().neutral;
+  if (!bench::closeOpening(m, rightEyeMiddle(m, test::demoLandmarks()), 1.5))
     throw std::runtime_error("the demo's right eye has no opening to close");
   return m;
 }
@@ -53,8 +41,9 @@ Mesh flushClosedRightEye() {
 // a margin first, as real lids have: each rim vertex gets a copy 3 mm back
 // into the head, a strip of quads joins the two rings (the margin turns in
 // by 90 degrees), and the inner ring is fanned over. The demo's meshes are
-// in cm. `rimCopies`: the first inner ring vertex.
-Mesh insetClosed(Mesh m, const Vec3& middle, double radius, size_t* rimCopies = nullptr) {
+// in cm. `rimCopies`: the first inner ring vertex. `upperOnly`: only the
+// rim above the middle turns in, the rest stays flush with the closing.
+Mesh insetClosed(Mesh m, const Vec3& middle, double radius, size_t* rimCopies = nullptr, bool upperOnly = false) {
   // The opening's boundary edges, directed as their triangle has them.
   std::set<std::pair<int, int>> directed;
   for (const auto& t : triangulate(m).tris)
@@ -75,10 +64,18 @@ Mesh insetClosed(Mesh m, const Vec3& middle, double radius, size_t* rimCopies = 
   for (const auto& [a, b] : rim) {
     for (int v : {a, b})
       if (!copy.count(v)) {
+        if (upperOnly && m.positions[static_cast<size_t>(v)].y() < middle.y()) {
+          copy[v] = v;
+          continue;
+        }
         copy[v] = static_cast<int>(m.vertexCount());
         m.positions.push_back(m.positions[static_cast<size_t>(v)] - 0.3 * out);
       }
-    m.addPolygon({b, a, copy[a], copy[b]});
+    // Where the margin ends, its strip ends in a triangle.
+    if (copy[a] == a && copy[b] == b) continue;
+    if (copy[a] == a) m.addPolygon({b, a, copy[b]});
+    else if (copy[b] == b) m.addPolygon({b, a, copy[a]});
+    else m.addPolygon({b, a, copy[a], copy[b]});
   }
   if (!bench::closeOpening(m, middle - 0.3 * out, radius)) throw std::runtime_error("the inset opening did not close");
   return m;
@@ -90,8 +87,8 @@ Mesh insetClosedRightEye(const Mesh& m, const Landmarks& l, size_t* rimCopies = 
 }
 
 std::array<OpeningSize, 3> baseOpenings() {
-  const Mesh& m = demoBase().neutral;
-  const auto keys = test::keyPoints(demoLandmarks());
+  const Mesh& m = test::demoBase().neutral;
+  const auto keys = test::keyPoints(test::demoLandmarks());
   return openingSizes(m.positions, keys, openingRims(m.positions, triangulate(m).tris, test::identity(m.vertexCount()), keys));
 }
 
@@ -123,10 +120,10 @@ Landmarks lidsRaised(const Mesh& m, Landmarks l) {
 }  // namespace
 
 TEST(ClosedEyes, AnEyeClosedBehindItsLidMarginIsReopenedThere) {
-  const Landmarks& l = demoLandmarks();
+  const Landmarks& l = test::demoLandmarks();
   const auto keys = test::keyPoints(l);
   size_t firstCopy = 0;
-  const Mesh closed = insetClosedRightEye(demoBase().neutral, l, &firstCopy);
+  const Mesh closed = insetClosedRightEye(test::demoBase().neutral, l, &firstCopy);
   const auto tris = triangulate(closed).tris;
   const int centre = static_cast<int>(closed.vertexCount()) - 1;
   const auto fan = static_cast<size_t>(std::count_if(tris.begin(), tris.end(), [&](const auto& t) {
@@ -150,20 +147,42 @@ TEST(ClosedEyes, AnEyeClosedBehindItsLidMarginIsReopenedThere) {
   EXPECT_EQ(after[2].lower, before[2].lower);
 }
 
+// A closing that folds away from the lids along the upper lid only and runs
+// on flush into the lower one, as on a coarse head fanned closed (ICT at
+// 2500 even vertices): no patch grown over facing triangles stops at the
+// lower lid, but the cut along the fold and the base's outline finds it.
+TEST(ClosedEyes, AClosingThatFoldsAlongOneLidOnlyIsCutOutThere) {
+  const Landmarks& l = test::demoLandmarks();
+  const Mesh closed = insetClosed(test::demoBase().neutral, rightEyeMiddle(test::demoBase().neutral, l), 2.0, nullptr, true);
+  const auto tris = triangulate(closed).tris;
+  const int centre = static_cast<int>(closed.vertexCount()) - 1;
+  const auto fan = static_cast<size_t>(std::count_if(tris.begin(), tris.end(), [&](const auto& t) {
+    return std::find(t.begin(), t.end(), centre) != t.end();
+  }));
+  const auto fit = reopened(closed, l);
+  EXPECT_EQ(fit.size(), tris.size() - fan) << "exactly the closing triangles go";
+  for (const auto& t : fit) EXPECT_EQ(std::find(t.begin(), t.end(), centre), t.end());
+  const auto rep = test::identity(closed.vertexCount());
+  const auto keys = test::keyPoints(l);
+  const auto after = openingRims(closed.positions, fit, rep, keys);
+  EXPECT_FALSE(after[1].upper.empty());
+  EXPECT_FALSE(after[1].lower.empty());
+}
+
 TEST(ClosedEyes, LidLandmarksOffTheEyesMiddleFindTheSameClosing) {
-  const Mesh closed = insetClosedRightEye(demoBase().neutral, demoLandmarks());
-  const auto fit = reopened(closed, demoLandmarks());
+  const Mesh closed = insetClosedRightEye(test::demoBase().neutral, test::demoLandmarks());
+  const auto fit = reopened(closed, test::demoLandmarks());
   ASSERT_LT(fit.size(), triangulate(closed).tris.size());
-  EXPECT_EQ(reopened(closed, lidsRaised(closed, demoLandmarks())), fit);
+  EXPECT_EQ(reopened(closed, lidsRaised(closed, test::demoLandmarks())), fit);
 }
 
 TEST(ClosedEyes, AnOpenHeadAndAClosingThatContinuesTheLidsAreLeftAlone) {
-  const Mesh& open = demoBase().neutral;
-  EXPECT_EQ(reopened(open, demoLandmarks()).size(), triangulate(open).tris.size());
+  const Mesh& open = test::demoBase().neutral;
+  EXPECT_EQ(reopened(open, test::demoLandmarks()).size(), triangulate(open).tris.size());
   // Flush with the lids (within 9 degrees of them), the closing shows
   // nowhere in the surface, and nothing may be cut out on a guess.
   const Mesh flush = flushClosedRightEye();
-  EXPECT_EQ(reopened(flush, demoLandmarks()).size(), triangulate(flush).tris.size());
+  EXPECT_EQ(reopened(flush, test::demoLandmarks()).size(), triangulate(flush).tris.size());
 }
 
 namespace {
@@ -173,7 +192,7 @@ namespace {
 // its right lid landmarks maybe 3 mm up: eyeBlink_R's E_rel, scored on the
 // target's own vertices.
 double coarseTargetBlink(bool closeOver, unsigned jitterSeed) {
-  const std::string dir = demo() + "/target_coarse";
+  const std::string dir = test::demoDir() + "/target_coarse";
   Mesh target = readMesh(dir + "/neutral.obj");
   Landmarks tl = readLandmarks(dir + "/landmarks.json", target);
   EvalCase c = loadEvalCase(dir);
@@ -183,8 +202,8 @@ double coarseTargetBlink(bool closeOver, unsigned jitterSeed) {
   if (jitterSeed) tl = test::jittered(target, tl, jitterSeed);
   c.neutral = target.positions;
   c.mask.resize(target.vertexCount(), 0);
-  const BaseModel& b = demoBase();
-  const TransferSetup setup(b, demoLandmarks(), target, tl, Settings{});
+  const BaseModel& b = test::demoBase();
+  const TransferSetup setup(b, test::demoLandmarks(), target, tl, Settings{});
   for (size_t v = scored; v < target.vertexCount(); ++v) truth.push_back(target.positions[v]);
   Points pred = setup.transferDisplacement(b.poses[static_cast<size_t>(b.poseIndex("eyeBlink_R"))].displacement);
   for (size_t v = 0; v < pred.size(); ++v) pred[v] += target.positions[v];
@@ -208,8 +227,8 @@ TEST(ClosedEyes, AClosedHeadWithItsLandmarksOffBlinksNearlyAsTheOpenOne) {
 
 // The setup says what it did with a closed-over eye, for the CLI's notes.
 TEST(ClosedEyes, TheSetupNotesWhetherAClosedEyeWasReopened) {
-  const BaseModel& b = demoBase();
-  const Landmarks& l = demoLandmarks();
+  const BaseModel& b = test::demoBase();
+  const Landmarks& l = test::demoLandmarks();
   auto notesOf = [&](const Mesh& target) {
     const TransferSetup setup(b.neutral, l, target, l, Settings{});
     std::string all;

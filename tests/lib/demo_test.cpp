@@ -18,17 +18,10 @@ using namespace ft;
 
 namespace {
 
-std::string demo() { return test::sourceDir() + "/data/demo"; }
-
-const BaseModel& demoBase() {
-  static BaseModel b = loadBaseObjFolder(demo() + "/base/neutral.obj", demo() + "/base/shapes");
-  return b;
-}
-
 EvalResult run(const std::string& caseName, const Settings& s) {
-  const BaseModel& b = demoBase();
-  const Landmarks bl = readLandmarks(demo() + "/base/landmarks.json", b.neutral);
-  const std::string dir = demo() + "/" + caseName;
+  const BaseModel& b = test::demoBase();
+  const Landmarks bl = readLandmarks(test::demoDir() + "/base/landmarks.json", b.neutral);
+  const std::string dir = test::demoDir() + "/" + caseName;
   const Mesh target = readMesh(dir + "/neutral.obj");
   const Landmarks tl = readLandmarks(dir + "/landmarks.json", target);
   const TransferSetup setup(b.neutral, bl, target, tl, s);
@@ -45,7 +38,7 @@ EvalResult run(const std::string& caseName, const Settings& s) {
 }  // namespace
 
 TEST(Demo, BaseHasEightPosesOnItsVertices) {
-  const BaseModel& b = demoBase();
+  const BaseModel& b = test::demoBase();
   ASSERT_EQ(b.poses.size(), 8u);
   EXPECT_EQ(b.poses[b.poseIndex("jawOpen")].displacement.size(), b.neutral.vertexCount());
 }
@@ -76,8 +69,8 @@ TEST(Demo, ClusterMethodMovesButLessAccurately) {
 }
 
 TEST(Demo, FastMarchingRegionsAgreeWithExactGeodesics) {
-  const Mesh m = readMesh(demo() + "/target/neutral.obj");
-  const Landmarks l = readLandmarks(demo() + "/target/landmarks.json", m);
+  const Mesh m = readMesh(test::demoDir() + "/target/neutral.obj");
+  const Landmarks l = readLandmarks(test::demoDir() + "/target/landmarks.json", m);
   const Triangulation t = triangulate(m);
   const std::vector<int> src(l.vertex.begin(), l.vertex.end());
   const Regions exact = exactGeodesicRegions(m.positions, t.tris, src);
@@ -127,8 +120,8 @@ double carried(const TransferSetup& setup, size_t baseVertices, const Vec3& moti
 // is only as long as they are; the stretch is read by the surfaces instead.
 // Measured x1.188 so, x1.131 by the fit's map.
 TEST(Demo, AStretchedHeadWithItsLandmarksDrawnInGetsTheWholeStretch) {
-  const BaseModel& b = demoBase();
-  const Landmarks bl = readLandmarks(demo() + "/base/landmarks.json", b.neutral);
+  const BaseModel& b = test::demoBase();
+  const Landmarks bl = readLandmarks(test::demoDir() + "/base/landmarks.json", b.neutral);
   Mesh target = b.neutral;
   for (Vec3& p : target.positions) p.y() *= 1.2;
   double middle = 0;
@@ -155,8 +148,8 @@ struct Tips {
   double without, with;
 };
 Tips tipsWithLandmarksTurned(const Vec3& axis, const Vec3& motion, int component, double RegistrationParams::*share) {
-  const BaseModel& b = demoBase();
-  const Landmarks bl = readLandmarks(demo() + "/base/landmarks.json", b.neutral);
+  const BaseModel& b = test::demoBase();
+  const Landmarks bl = readLandmarks(test::demoDir() + "/base/landmarks.json", b.neutral);
   Vec3 centre = Vec3::Zero();
   for (int k : bl.vertex) centre += b.neutral.positions[static_cast<size_t>(k)] / static_cast<double>(bl.vertex.size());
   const Eigen::Matrix3d turn = Eigen::AngleAxisd(3 * M_PI / 180, axis).toRotationMatrix();
@@ -202,8 +195,8 @@ TEST(Demo, TheMouthTakesBackAPitchTheLandmarksReadWrongly) {
 // rims holding the affine stage (the default) and with the landmarks
 // leading it alone, as before (in-plane weight 1000, no rims).
 TEST(Demo, TheOpeningsRimsHoldTheFitWhereTheLandmarksAreOff) {
-  const BaseModel& b = demoBase();
-  const Landmarks bl = readLandmarks(demo() + "/base/landmarks.json", b.neutral);
+  const BaseModel& b = test::demoBase();
+  const Landmarks bl = readLandmarks(test::demoDir() + "/base/landmarks.json", b.neutral);
   const Points& x = b.neutral.positions;
   const double mm = (x[static_cast<size_t>(bl.forehead)] - x[static_cast<size_t>(bl.chin)]).norm() / 146.0;
   const Landmarks tl = landmarksMoved(b.neutral, bl, [&](const Vec3& p) {

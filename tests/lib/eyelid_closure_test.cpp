@@ -17,18 +17,6 @@ using namespace ft;
 
 namespace {
 
-std::string demo() { return test::sourceDir() + "/data/demo"; }
-
-const BaseModel& demoBase() {
-  static const BaseModel b = loadBaseObjFolder(demo() + "/base/neutral.obj", demo() + "/base/shapes");
-  return b;
-}
-
-const Landmarks& demoLandmarks() {
-  static const Landmarks l = readLandmarks(demo() + "/base/landmarks.json", demoBase().neutral);
-  return l;
-}
-
 // How far a pose brings a lid landmark pair together, as a share of their gap.
 double closedShare(const Points& x, const Points& d, int upper, int lower) {
   const Vec3 gap = x[static_cast<size_t>(upper)] - x[static_cast<size_t>(lower)];
@@ -39,8 +27,8 @@ double closedShare(const Points& x, const Points& d, int upper, int lower) {
 // height around the lids' middle, fading out over 1.5 cm: a character with
 // narrower eyes.
 Mesh narrowRightEye(double factor) {
-  Mesh m = demoBase().neutral;
-  const Landmarks& l = demoLandmarks();
+  Mesh m = test::demoBase().neutral;
+  const Landmarks& l = test::demoLandmarks();
   const Vec3 centre = 0.5 * (m.positions[static_cast<size_t>(l.vertex[lm::UpperRightEyelid])] +
                              m.positions[static_cast<size_t>(l.vertex[lm::LowerRightEyelid])]);
   for (auto& p : m.positions) {
@@ -54,7 +42,7 @@ Mesh narrowRightEye(double factor) {
 
 // The mesh with the right eye's opening closed over, as a scanned head's is.
 Mesh closeRightEye(Mesh m) {
-  const Landmarks& l = demoLandmarks();
+  const Landmarks& l = test::demoLandmarks();
   const Vec3 mid = 0.5 * (m.positions[static_cast<size_t>(l.vertex[lm::UpperRightEyelid])] +
                           m.positions[static_cast<size_t>(l.vertex[lm::LowerRightEyelid])]);
   if (!bench::closeOpening(m, mid, 1.5)) throw std::runtime_error("the demo's right eye has no opening to close");
@@ -64,8 +52,8 @@ Mesh closeRightEye(Mesh m) {
 }  // namespace
 
 TEST(EyelidClosure, ANarrowerEyeClosesAsFarAsTheBasesAndTheOtherIsLeftAlone) {
-  const BaseModel& b = demoBase();
-  const Landmarks& l = demoLandmarks();
+  const BaseModel& b = test::demoBase();
+  const Landmarks& l = test::demoLandmarks();
   const Mesh target = narrowRightEye(0.55);
   const int up = l.vertex[lm::UpperRightEyelid], lo = l.vertex[lm::LowerRightEyelid];
   const Points& blink = b.poses[static_cast<size_t>(b.poseIndex("eyeBlink_R"))].displacement;
@@ -92,8 +80,8 @@ TEST(EyelidClosure, ANarrowerEyeClosesAsFarAsTheBasesAndTheOtherIsLeftAlone) {
 // misread it: the step only narrows such an eye, so that the lids do not
 // cross, and leaves one that reads wider with the base's motion.
 TEST(EyelidClosure, AClosedOverEyeIsNarrowedButNeverWidened) {
-  const BaseModel& b = demoBase();
-  const Landmarks& l = demoLandmarks();
+  const BaseModel& b = test::demoBase();
+  const Landmarks& l = test::demoLandmarks();
   const Mesh narrow = closeRightEye(narrowRightEye(0.55));
   const TransferSetup narrowed(b, l, narrow, l, Settings{});
   EXPECT_LT(narrowed.lidScales()[0], 0.8) << "a narrower closed-over eye is still narrowed";
@@ -106,8 +94,8 @@ TEST(EyelidClosure, AClosedOverEyeIsNarrowedButNeverWidened) {
 TEST(EyelidClosure, AnEyeLikeTheBasesKeepsTheBasesLidMotion) {
   // 10% narrower is within what identities differ by (ICT's: 0.93 to 1.04),
   // and their ground truth keeps the base's lid motion.
-  const BaseModel& b = demoBase();
-  const Landmarks& l = demoLandmarks();
+  const BaseModel& b = test::demoBase();
+  const Landmarks& l = test::demoLandmarks();
   const TransferSetup setup(b, l, narrowRightEye(0.9), l, Settings{});
   EXPECT_EQ(setup.lidScales()[0], 1.0);
   EXPECT_EQ(setup.lidScales()[1], 1.0);

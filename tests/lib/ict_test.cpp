@@ -134,14 +134,29 @@ struct CoarseCase {
   EvalCase full, c;
   std::unique_ptr<TransferSetup> setup;
 
-  CoarseCase(const std::string& name, size_t vertices, bool keepLandmarks) {
+  size_t scored = 0;  // the kept vertices; any after them close an opening
+
+  // `closeEyes`: then each eye opening fanned closed (the bench's
+  // coarse-even+closed-eyes), as a low-poly head closed over comes.
+  CoarseCase(const std::string& name, size_t vertices, bool keepLandmarks, bool closeEyes = false) {
     const std::string dir = test::ictDir() + "/targets/" + name;
     const Mesh m = readMesh(dir + "/neutral.obj");
     k = bench::decimate(m, vertices, readLandmarks(dir + "/landmarks.json", m), true, keepLandmarks);
+    scored = k.mesh.vertexCount();
+    if (closeEyes) {
+      const auto at = [&](int l) { return k.mesh.positions[static_cast<size_t>(k.landmarks.vertex[static_cast<size_t>(l)])]; };
+      const double faceLength = (k.mesh.positions[static_cast<size_t>(k.landmarks.forehead)] -
+                                 k.mesh.positions[static_cast<size_t>(k.landmarks.chin)])
+                                    .norm();
+      for (const auto& o : {std::array<int, 2>{lm::UpperRightEyelid, lm::LowerRightEyelid},
+                            std::array<int, 2>{lm::UpperLeftEyelid, lm::LowerLeftEyelid}})
+        EXPECT_TRUE(bench::closeOpening(k.mesh, 0.5 * (at(o[0]) + at(o[1])), 0.12 * faceLength));
+    }
     full = loadEvalCase(dir);
     c = full;
     c.neutral = k.mesh.positions;
     c.mask = k.kept(full.mask);
+    c.mask.resize(k.mesh.vertexCount(), 0);
     const IctBase& b = ictBase();
     setup = std::make_unique<TransferSetup>(b.base.neutral, b.lms, k.mesh, k.landmarks, registrationSettings());
   }
@@ -149,7 +164,9 @@ struct CoarseCase {
     const IctBase& b = ictBase();
     Points pred = setup->transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
     for (size_t v = 0; v < pred.size(); ++v) pred[v] += k.mesh.positions[v];
-    return scoreExpression(c, e, k.kept(full.truth(e)), pred);
+    Points truth = k.kept(full.truth(e));
+    for (size_t v = scored; v < k.mesh.vertexCount(); ++v) truth.push_back(k.mesh.positions[v]);
+    return scoreExpression(c, e, truth, pred);
   }
 };
 
@@ -202,6 +219,23 @@ TEST_P(IctCases, RegistrationKeepsTheBlinksOnACoarseTargetWithSnappedLandmarks) 
   }
 }
 
+// The same coarse targets (2500 even vertices, landmarks kept) with each
+// eye then fanned closed, as a low-poly head closed over comes. The closing
+// folds away from the lids along part of its outline only (dev_remesh_id's
+// left eye: its upper lid; the lower runs on flush, within 15 degrees), so
+// no patch grown over facing triangles stopped there, and with no rims the
+// blinks were 0.25 to 0.38. Cut out along its fold and the base's outline
+// (closed_openings.cpp), it scores as the open eye: 0.056 to 0.140.
+TEST_P(IctCases, ACoarseHeadClosedOverBlinksAsTheOpenOne) {
+  const CoarseCase cc(GetParam().name, 2500, true, true);
+  ASSERT_EQ(cc.k.mesh.vertexCount(), cc.scored + 2);
+  for (const std::string e : {"eyeBlink_L", "eyeBlink_R"}) {
+    const EvalRow r = cc.score(e);
+    std::printf("%s coarse, eyes then closed over: %s E_rel %.3f\n", GetParam().name, e.c_str(), r.eRel);
+    EXPECT_LE(r.eRel, 0.15) << e;
+  }
+}
+
 // At 1500 vertices an eye's upper rim is one or two vertices, and the fit,
 // running along the chords between them, stays off them by about the
 // rejection distance. dev_dense_id's upper rim vertex (landmarks snapped)
@@ -231,36 +265,52 @@ TEST(IctCoarse, AVeryCoarseEyeCornerTakesTheBasesOpening) {
   }
 }
 
-// A case with both eye openings closed over, each rim fanned to a new
-// vertex at its centre (the bench's closed-eyes): the new vertices have no
-// truth and are not scored. With a jitter seed, its landmarks are then
-// moved as the bench's closed-eyes+noise does. eyeBlink_L, then _R.
+// A shared case with some of its openings closed over, each rim fanned to
+// a new vertex at its centre (the bench's closed-eyes, closed-mouth): the
+// new vertices have no truth and are not scored. With a jitter seed, its
+// landmarks are then moved as the bench's +noise does.
+struct ClosedCase {
+  Mesh target;
+  EvalCase full, c;
+  size_t scored = 0;
+  std::unique_ptr<TransferSetup> setup;
+
+  ClosedCase(const std::string& name, std::initializer_list<std::array<int, 2>> openings, unsigned jitterSeed) {
+    const std::string dir = test::ictDir() + "/targets/" + name;
+    target = readMesh(dir + "/neutral.obj");
+    Landmarks tl = readLandmarks(dir + "/landmarks.json", target);
+    full = loadEvalCase(dir);
+    c = full;
+    const auto at = [&](int l) { return target.positions[static_cast<size_t>(tl.vertex[static_cast<size_t>(l)])]; };
+    const double faceLength =
+        (target.positions[static_cast<size_t>(tl.forehead)] - target.positions[static_cast<size_t>(tl.chin)]).norm();
+    scored = target.vertexCount();
+    for (const auto& o : openings)
+      EXPECT_TRUE(bench::closeOpening(target, 0.5 * (at(o[0]) + at(o[1])), 0.12 * faceLength));
+    if (jitterSeed) tl = jittered(target, tl, jitterSeed);
+    c.neutral = target.positions;
+    c.mask.resize(target.vertexCount(), 0);
+    const IctBase& b = ictBase();
+    setup = std::make_unique<TransferSetup>(b.base.neutral, b.lms, target, tl, registrationSettings());
+  }
+  EvalRow score(const std::string& e) const {
+    const IctBase& b = ictBase();
+    Points truth = full.truth(e);
+    for (size_t v = scored; v < target.vertexCount(); ++v) truth.push_back(target.positions[v]);
+    Points pred = setup->transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
+    for (size_t v = 0; v < pred.size(); ++v) pred[v] += target.positions[v];
+    return scoreExpression(c, e, truth, pred);
+  }
+};
+
+// The case with both eyes closed over: eyeBlink_L, then _R.
 std::array<double, 2> closedEyesBlinks(unsigned jitterSeed, const std::string& name = "dev_moved") {
-  const std::string dir = test::ictDir() + "/targets/" + name;
-  Mesh target = readMesh(dir + "/neutral.obj");
-  Landmarks tl = readLandmarks(dir + "/landmarks.json", target);
-  const EvalCase full = loadEvalCase(dir);
-  EvalCase c = full;
-  const auto at = [&](int l) { return target.positions[static_cast<size_t>(tl.vertex[static_cast<size_t>(l)])]; };
-  const double faceLength =
-      (target.positions[static_cast<size_t>(tl.forehead)] - target.positions[static_cast<size_t>(tl.chin)]).norm();
-  const size_t scored = target.vertexCount();
-  for (const auto& o : {std::array<int, 2>{lm::UpperRightEyelid, lm::LowerRightEyelid},
-                        std::array<int, 2>{lm::UpperLeftEyelid, lm::LowerLeftEyelid}})
-    EXPECT_TRUE(bench::closeOpening(target, 0.5 * (at(o[0]) + at(o[1])), 0.12 * faceLength));
-  if (jitterSeed) tl = jittered(target, tl, jitterSeed);
-  c.neutral = target.positions;
-  c.mask.resize(target.vertexCount(), 0);
-  const IctBase& b = ictBase();
-  const TransferSetup setup(b.base.neutral, b.lms, target, tl, registrationSettings());
+  const ClosedCase cc(name, {{lm::UpperRightEyelid, lm::LowerRightEyelid}, {lm::UpperLeftEyelid, lm::LowerLeftEyelid}},
+                      jitterSeed);
   std::array<double, 2> out{};
   size_t i = 0;
   for (const std::string e : {"eyeBlink_L", "eyeBlink_R"}) {
-    Points truth = full.truth(e);
-    for (size_t v = scored; v < target.vertexCount(); ++v) truth.push_back(target.positions[v]);
-    Points pred = setup.transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
-    for (size_t v = 0; v < pred.size(); ++v) pred[v] += target.positions[v];
-    out[i] = scoreExpression(c, e, truth, pred).eRel;
+    out[i] = cc.score(e).eRel;
     std::printf("%s, eyes closed over, jitter seed %u: %s E_rel %.3f\n", name.c_str(), jitterSeed, e.c_str(), out[i]);
     ++i;
   }
@@ -298,32 +348,12 @@ TEST(IctClosedEyes, ClosedOverEyesAreReopenedAndTheWorstNoiseDrawBlinksAsOpen) {
   for (double e : closedEyesBlinks(9, "dev_remesh_id")) EXPECT_LE(e, 0.10);
 }
 
-// A case with its mouth closed over (the bench's closed-mouth), its key
-// points maybe jittered: pooled E_rel over all its expressions, scored on
-// its own vertices.
+// The case with its mouth closed over: pooled E_rel over all its expressions.
 double closedMouthPooled(const std::string& name, unsigned jitterSeed) {
-  const std::string dir = test::ictDir() + "/targets/" + name;
-  Mesh target = readMesh(dir + "/neutral.obj");
-  Landmarks tl = readLandmarks(dir + "/landmarks.json", target);
-  const EvalCase full = loadEvalCase(dir);
-  EvalCase c = full;
-  const auto at = [&](int l) { return target.positions[static_cast<size_t>(tl.vertex[static_cast<size_t>(l)])]; };
-  const double faceLength =
-      (target.positions[static_cast<size_t>(tl.forehead)] - target.positions[static_cast<size_t>(tl.chin)]).norm();
-  const size_t scored = target.vertexCount();
-  EXPECT_TRUE(bench::closeOpening(target, 0.5 * (at(lm::UpperLip) + at(lm::LowerLip)), 0.12 * faceLength));
-  if (jitterSeed) tl = jittered(target, tl, jitterSeed);
-  c.neutral = target.positions;
-  c.mask.resize(target.vertexCount(), 0);
-  const IctBase& b = ictBase();
-  const TransferSetup setup(b.base.neutral, b.lms, target, tl, registrationSettings());
+  const ClosedCase cc(name, {{lm::UpperLip, lm::LowerLip}}, jitterSeed);
   double err = 0, motion = 0;
-  for (const auto& e : full.expressions) {
-    Points truth = full.truth(e);
-    for (size_t v = scored; v < target.vertexCount(); ++v) truth.push_back(target.positions[v]);
-    Points pred = setup.transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
-    for (size_t v = 0; v < pred.size(); ++v) pred[v] += target.positions[v];
-    const EvalRow r = scoreExpression(c, e, truth, pred);
+  for (const auto& e : cc.full.expressions) {
+    const EvalRow r = cc.score(e);
     err += r.sumErr;
     motion += r.sumMotion;
   }

@@ -1,5 +1,7 @@
 #include "test_support.h"
 
+#include "facetransfer/io.h"
+
 #include <fstream>
 #include <algorithm>
 #include <cmath>
@@ -145,6 +147,18 @@ Landmarks jittered(const Mesh& target, Landmarks l, unsigned seed) {
   for (int& v : l.vertex) v = move(v);
   l.forehead = move(l.forehead);
   l.chin = move(l.chin);
+  return l;
+}
+
+std::string demoDir() { return sourceDir() + "/data/demo"; }
+
+const BaseModel& demoBase() {
+  static const BaseModel b = loadBaseObjFolder(demoDir() + "/base/neutral.obj", demoDir() + "/base/shapes");
+  return b;
+}
+
+const Landmarks& demoLandmarks() {
+  static const Landmarks l = readLandmarks(demoDir() + "/base/landmarks.json", demoBase().neutral);
   return l;
 }
 

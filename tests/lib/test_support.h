@@ -1,6 +1,7 @@
 // Shared helpers for the core tests: small meshes made in code, paths to the
 // project's own data and to ../shared (which may be absent).
 #pragma once
+#include "facetransfer/base_model.h"
 #include "facetransfer/landmarks.h"
 #include "facetransfer/error.h"
 #include "facetransfer/mesh.h"
@@ -18,6 +19,12 @@ std::string tempDir(const std::string& name);
 
 /// ../shared/data/ict next to the repository, or "" when it is absent.
 std::string ictDir();
+
+/// The project's demo data (data/demo), its base model and the base's
+/// landmarks, each loaded once.
+std::string demoDir();
+const BaseModel& demoBase();
+const Landmarks& demoLandmarks();
 
 /// A flat grid of (nx+1) x (ny+1) vertices and nx*ny quads in the xy plane,
 /// spanning [0,w] x [0,h]; with UVs when `uv` is set.
