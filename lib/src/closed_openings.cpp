@@ -323,9 +323,11 @@ std::vector<int> cutClosing(const Surface& s, const Points& x, size_t o, const V
   const double never = 1e3 * faceLength;
   // The way the closing faces: the triangles round the middle's. One that
   // faces away from it is lid (a margin turning in), never closing.
-  Vec3 facing = s.normal[static_cast<size_t>(seed)];
+  Vec3 facing = s.normal[static_cast<size_t>(seed)] * s.area[static_cast<size_t>(seed)];
   for (int t : region)
-    if (rho(static_cast<size_t>(t)) < 0.5) facing += s.normal[static_cast<size_t>(t)] * s.area[static_cast<size_t>(t)];
+    if (t != seed && rho(static_cast<size_t>(t)) < 0.5)
+      facing += s.normal[static_cast<size_t>(t)] * s.area[static_cast<size_t>(t)];
+  if (!(facing.norm() > 0)) return {};
   facing.normalize();
   const double cosFacing = std::cos(kFacingDeg[o] * M_PI / 180.0);
   const size_t n = region.size();
