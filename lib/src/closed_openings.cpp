@@ -80,6 +80,7 @@ constexpr double kLeastArea = 0.5;
 // a closing decimated with the head, 0.52, left dev_remesh_id's right eye
 // blinking at 0.247 instead of 0.166).
 constexpr double kCutReach = 2.0, kCutFoldDeg = 15, kCutPull = 4, kCutFoldShare = 0.3, kCutLeastArea = 0.6;
+constexpr double kCutShift = 0.3;
 
 }  // namespace
 
@@ -286,9 +287,9 @@ std::vector<int> grownClosing(const Surface& s, const Points& x, size_t o, const
 // opening set on the middle (an ellipse as wide as the base's opening and
 // of its area, along the eyes' line). So the cut follows the fold where
 // there is one and the base's outline where there is none.
-std::vector<int> cutClosing(const Surface& s, const Points& x, size_t o, const Vec3& middle, const Vec3& sideways,
-                            const Vec3& upwards, double faceLength, const OpeningSize& base,
-                            const std::vector<char>& removed) {
+std::vector<int> cutAt(const Surface& s, const Points& x, size_t o, const Vec3& middle, const Vec3& sideways,
+                       const Vec3& upwards, double faceLength, const OpeningSize& base,
+                       const std::vector<char>& removed) {
   const size_t nt = s.tris.size();
   const double ax = 0.5 * base.width * faceLength;
   const double ay = base.area * faceLength * faceLength / (M_PI * ax);
@@ -362,6 +363,34 @@ std::vector<int> cutClosing(const Surface& s, const Points& x, size_t o, const V
   for (size_t i = 0; i < n; ++i)
     if (side[i]) p.push_back(region[i]), in[static_cast<size_t>(region[i])] = 1;
   return closingArea(s, x, p, in, cosFold, kCutFoldShare, kCutLeastArea, base, faceLength) > 0 ? p : std::vector<int>{};
+}
+
+// The cut on the landmarks' middle, and failing that on the eight points
+// kCutShift of the base opening's half-axes round it (the largest cut that
+// qualifies wins): where the fold runs along little of a closing, the
+// base's outline places the rest, and landmarks 3 mm off set it off the
+// closing. dev_dense_id at 2500 even vertices, fanned closed, with noise:
+// its left eye (a fold along 35% of it) was cut in half and rejected on all
+// ten draws (eyeBlink_L 0.236 to 0.260); from a point round it, 0.122 to
+// 0.145.
+std::vector<int> cutClosing(const Surface& s, const Points& x, size_t o, const Vec3& middle, const Vec3& sideways,
+                            const Vec3& upwards, double faceLength, const OpeningSize& base,
+                            const std::vector<char>& removed) {
+  std::vector<int> found = cutAt(s, x, o, middle, sideways, upwards, faceLength, base, removed);
+  if (!found.empty()) return found;
+  const Vec3 e1 = sideways.normalized(), e2 = (upwards - upwards.dot(e1) * e1).normalized();
+  const double ax = 0.5 * base.width * faceLength, ay = base.area * faceLength * faceLength / (M_PI * ax);
+  double largest = 0;
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j) {
+      if (i == 0 && j == 0) continue;
+      std::vector<int> p =
+          cutAt(s, x, o, middle + kCutShift * (i * ax * e1 + j * ay * e2), sideways, upwards, faceLength, base, removed);
+      double a = 0;
+      for (int t : p) a += s.area[static_cast<size_t>(t)];
+      if (a > largest) largest = a, found = std::move(p);
+    }
+  return found;
 }
 
 }  // namespace

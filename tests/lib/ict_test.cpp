@@ -138,7 +138,8 @@ struct CoarseCase {
 
   // `closeEyes`: then each eye opening fanned closed (the bench's
   // coarse-even+closed-eyes), as a low-poly head closed over comes.
-  CoarseCase(const std::string& name, size_t vertices, bool keepLandmarks, bool closeEyes = false) {
+  CoarseCase(const std::string& name, size_t vertices, bool keepLandmarks, bool closeEyes = false,
+             unsigned jitterSeed = 0) {
     const std::string dir = test::ictDir() + "/targets/" + name;
     const Mesh m = readMesh(dir + "/neutral.obj");
     k = bench::decimate(m, vertices, readLandmarks(dir + "/landmarks.json", m), true, keepLandmarks);
@@ -152,6 +153,7 @@ struct CoarseCase {
                             std::array<int, 2>{lm::UpperLeftEyelid, lm::LowerLeftEyelid}})
         EXPECT_TRUE(bench::closeOpening(k.mesh, 0.5 * (at(o[0]) + at(o[1])), 0.12 * faceLength));
     }
+    if (jitterSeed) k.landmarks = jittered(k.mesh, k.landmarks, jitterSeed);
     full = loadEvalCase(dir);
     c = full;
     c.neutral = k.mesh.positions;
@@ -233,6 +235,22 @@ TEST_P(IctCases, ACoarseHeadClosedOverBlinksAsTheOpenOne) {
     const EvalRow r = cc.score(e);
     std::printf("%s coarse, eyes then closed over: %s E_rel %.3f\n", GetParam().name, e.c_str(), r.eRel);
     EXPECT_LE(r.eRel, 0.15) << e;
+  }
+}
+
+// dev_dense_id's left eye there folds along 35% of its closing only, so
+// the base's outline, set on the landmarks, places the rest of the cut; with
+// the landmarks 3 mm off it was cut in half and left closed (the bench's
+// noise: eyeBlink_L 0.236 to 0.260 on all ten draws; jittered() here,
+// seeds 1 and 2: 0.255). The cut is now also tried round the landmarks'
+// middle: 0.122.
+TEST(IctCoarse, ACoarseHeadClosedOverWithItsLandmarksOffStillBlinks) {
+  if (test::ictDir().empty()) GTEST_SKIP() << "../shared/data/ict is absent: real-face E_rel tests skipped";
+  for (unsigned seed : {1u, 2u}) {
+    const CoarseCase cc("dev_dense_id", 2500, true, true, seed);
+    const EvalRow r = cc.score("eyeBlink_L");
+    std::printf("dev_dense_id coarse, eyes then closed over, jitter seed %u: eyeBlink_L E_rel %.3f\n", seed, r.eRel);
+    EXPECT_LE(r.eRel, 0.15) << seed;
   }
 }
 

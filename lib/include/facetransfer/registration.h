@@ -68,8 +68,9 @@ std::array<OpeningSize, 3> openingSizes(const Points& positions, const std::vect
 /// that face the way it does, kept only where it stays interior and within
 /// 0.9 of the base opening's width, folds away all round, is between half
 /// and twice that width and spans at least half the base opening's area.
-/// Failing that, the same checks on a minimum cut round the middle that
-/// follows folds and else the base's outline, with a fold along 30% of it.
+/// Failing that (eyes only), the same checks on a minimum cut round the
+/// middle, or round a point near it, that follows folds and else the base's
+/// outline, with a fold along 30% of it.
 /// Without either, the triangles as given. The patch's outline is then the
 /// opening's boundary loop for openingRims.
 std::vector<std::array<int, 3>> reopenClosedOpenings(const Points& positions,
