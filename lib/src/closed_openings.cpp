@@ -287,15 +287,17 @@ std::vector<int> grownClosing(const Surface& s, const Points& x, size_t o, const
 // opening set on the middle (an ellipse as wide as the base's opening and
 // of its area, along the eyes' line). So the cut follows the fold where
 // there is one and the base's outline where there is none.
-std::vector<int> cutAt(const Surface& s, const Points& x, size_t o, const Vec3& middle, const Vec3& sideways,
-                       const Vec3& upwards, double faceLength, const OpeningSize& base,
-                       const std::vector<char>& removed) {
+// The base's opening as the cut sees it: half-axes ax along the eyes' line
+// e1 and ay along the face's up e2 (as wide as the opening, of its area).
+struct Outline {
+  Vec3 e1, e2;
+  double ax, ay;
+};
+
+std::vector<int> cutAt(const Surface& s, const Points& x, size_t o, const Vec3& middle, const Outline& outline,
+                       double faceLength, const OpeningSize& base, const std::vector<char>& removed) {
   const size_t nt = s.tris.size();
-  const double ax = 0.5 * base.width * faceLength;
-  const double ay = base.area * faceLength * faceLength / (M_PI * ax);
-  if (!(ax > 0) || !(ay > 0)) return {};
-  const Vec3 e1 = sideways.normalized();
-  const Vec3 e2 = (upwards - upwards.dot(e1) * e1).normalized();
+  const auto& [e1, e2, ax, ay] = outline;
   const Vec3 e3 = e1.cross(e2);
   const auto rho = [&](size_t t) {
     const Vec3 d = s.centre[t] - middle;
@@ -376,16 +378,21 @@ std::vector<int> cutAt(const Surface& s, const Points& x, size_t o, const Vec3& 
 std::vector<int> cutClosing(const Surface& s, const Points& x, size_t o, const Vec3& middle, const Vec3& sideways,
                             const Vec3& upwards, double faceLength, const OpeningSize& base,
                             const std::vector<char>& removed) {
-  std::vector<int> found = cutAt(s, x, o, middle, sideways, upwards, faceLength, base, removed);
+  Outline outline;
+  outline.e1 = sideways.normalized();
+  outline.e2 = (upwards - upwards.dot(outline.e1) * outline.e1).normalized();
+  outline.ax = 0.5 * base.width * faceLength;
+  outline.ay = base.area * faceLength * faceLength / (M_PI * outline.ax);
+  if (!(outline.ax > 0) || !(outline.ay > 0)) return {};
+  std::vector<int> found = cutAt(s, x, o, middle, outline, faceLength, base, removed);
   if (!found.empty()) return found;
-  const Vec3 e1 = sideways.normalized(), e2 = (upwards - upwards.dot(e1) * e1).normalized();
-  const double ax = 0.5 * base.width * faceLength, ay = base.area * faceLength * faceLength / (M_PI * ax);
+  const auto& [e1, e2, ax, ay] = outline;
   double largest = 0;
   for (int i = -1; i <= 1; ++i)
     for (int j = -1; j <= 1; ++j) {
       if (i == 0 && j == 0) continue;
       std::vector<int> p =
-          cutAt(s, x, o, middle + kCutShift * (i * ax * e1 + j * ay * e2), sideways, upwards, faceLength, base, removed);
+          cutAt(s, x, o, middle + kCutShift * (i * ax * e1 + j * ay * e2), outline, faceLength, base, removed);
       double a = 0;
       for (int t : p) a += s.area[static_cast<size_t>(t)];
       if (a > largest) largest = a, found = std::move(p);

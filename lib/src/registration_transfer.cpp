@@ -86,7 +86,10 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   const std::vector<std::array<int, 3>> fitFace =
       reopenClosedOpenings(targetCommon_, targetFace, targetPieces.representative, targetKeyPoints_, closedRims,
                            openingSizes(baseCommon_, baseKeyPoints_, baseRims));
-  const auto targetRims = openingRims(targetCommon_, fitFace, targetPieces.representative, targetKeyPoints_);
+  // Nothing reopened (the usual open face): its rims are the ones just found.
+  const auto targetRims = fitFace.size() == targetFace.size()
+                              ? closedRims
+                              : openingRims(targetCommon_, fitFace, targetPieces.representative, targetKeyPoints_);
   for (size_t o = 0; o < 3; ++o) {
     if (!closedRims[o].upper.empty() || baseRims[o].upper.empty()) continue;
     const char* name[3] = {"the mouth", "the right eye", "the left eye"};
