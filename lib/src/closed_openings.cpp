@@ -297,7 +297,9 @@ struct Outline {
 std::vector<int> cutAt(const Surface& s, const Points& x, size_t o, const Vec3& middle, const Outline& outline,
                        double faceLength, const OpeningSize& base, const std::vector<char>& removed) {
   const size_t nt = s.tris.size();
-  const auto& [e1, e2, ax, ay] = outline;
+  // (Named, not bound: clang's C++17 lambdas cannot capture a structured binding.)
+  const Vec3 &e1 = outline.e1, &e2 = outline.e2;
+  const double ax = outline.ax, ay = outline.ay;
   const Vec3 e3 = e1.cross(e2);
   const auto rho = [&](size_t t) {
     const Vec3 d = s.centre[t] - middle;
@@ -386,7 +388,8 @@ std::vector<int> cutClosing(const Surface& s, const Points& x, size_t o, const V
   if (!(outline.ax > 0) || !(outline.ay > 0)) return {};
   std::vector<int> found = cutAt(s, x, o, middle, outline, faceLength, base, removed);
   if (!found.empty()) return found;
-  const auto& [e1, e2, ax, ay] = outline;
+  const Vec3 &e1 = outline.e1, &e2 = outline.e2;
+  const double ax = outline.ax, ay = outline.ay;
   double largest = 0;
   for (int i = -1; i <= 1; ++i)
     for (int j = -1; j <= 1; ++j) {
