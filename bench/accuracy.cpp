@@ -4,11 +4,12 @@
 // stretched with it), and every target landmark moved ~3 mm along the
 // surface; optionally ("refined") the target subdivided to 4x its vertices
 // ("smooth": by the butterfly scheme, so the new vertices round off the
-// surface), or ("coarse") decimated to --coarse-vertices.
+// surface), or ("coarse") decimated to --coarse-vertices; ("warp",
+// "warp-sym") reshaped as another identity would be.
 // Prints one row per case, variant and method. Not part of ctest.
 //
 //   build/bin/facetransfer_accuracy [--shared DIR] [--methods registration,vertex,cluster]
-//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR]
+//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,warp,warp-sym,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR]
 //                                   [--noise-only k,..]  (key points the noise moves: 0-13 landmarks, 14 forehead, 15 chin)
 //                                   [--stiffness-start A] [--stiffness-end A] [--steps N]
 //                                   [--iterations N] [--landmark-weight W] [--motion-scale similarity|affine|auto]
@@ -219,6 +220,54 @@ Case closed(const Case& in, bool eyes, bool mouth) {
   return c;
 }
 
+// "warp": another identity. ICT adds an expression's offsets to any
+// identity unchanged, so a face reshaped by a smooth field keeps its truth
+// offsets: six Gaussian bumps (radius 15% of the face length, each moving up
+// to ~4% of it in a random direction, drawn from --noise-seed) centred on
+// face vertices, so nose, cheeks, brows or lids grow, shrink or shift by a
+// few millimetres as between two people. The bumps' slopes stay under 0.3,
+// so no triangle flips.
+// "warp-sym" mirrors every bump across the face's middle (the plane through
+// the nose tip square to the line between the eyes), as ICT's own
+// identities are symmetric.
+Case warped(const Case& in, unsigned seed, bool symmetric) {
+  Case c = in;
+  c.name += symmetric ? "+warp-sym" : "+warp";
+  const auto& P = in.target.positions;
+  const double L = (P[static_cast<size_t>(in.lms.forehead)] - P[static_cast<size_t>(in.lms.chin)]).norm();
+  std::vector<size_t> face;
+  for (size_t v = 0; v < P.size(); ++v)
+    if (in.mask[v]) face.push_back(v);
+  std::mt19937 rng(seed * 7919u + 17u);
+  std::normal_distribution<double> g;
+  std::vector<std::pair<Vec3, Vec3>> bumps;  // centre, offset at the centre
+  for (int k = 0; k < 6; ++k) {
+    const Vec3 centre = P[face[std::uniform_int_distribution<size_t>(0, face.size() - 1)(rng)]];
+    bumps.emplace_back(centre, 0.025 * L * Vec3(g(rng), g(rng), g(rng)).cwiseMax(-1.6).cwiseMin(1.6));
+  }
+  if (symmetric) {
+    const auto at = [&](int k) { return P[static_cast<size_t>(in.lms.vertex[static_cast<size_t>(k)])]; };
+    const Vec3 n = (at(lm::UpperLeftEyelid) + at(lm::LowerLeftEyelid) - at(lm::UpperRightEyelid) - at(lm::LowerRightEyelid)).normalized();
+    const Vec3 mid = at(lm::NoseTip);
+    // Twice the bumps: each at 3/4 its size, so the mirrored pair near the
+    // middle does not double the nose.
+    for (size_t k = 0, count = bumps.size(); k < count; ++k) {
+      bumps[k].second *= 0.75;
+      const auto [centre, offset] = bumps[k];
+      bumps.emplace_back(centre - 2 * (centre - mid).dot(n) * n, offset - 2 * offset.dot(n) * n);
+    }
+  }
+  const double sigma = 0.15 * L;
+  for (size_t v = 0; v < P.size(); ++v) {
+    Vec3 d = Vec3::Zero();
+    for (const auto& [centre, offset] : bumps)
+      d += offset * std::exp(-(P[v] - centre).squaredNorm() / (2 * sigma * sigma));
+    c.target.positions[v] += d;
+    for (auto& [name, t] : c.truth) t[v] += d;
+  }
+  return c;
+}
+
 // The target refined by the butterfly scheme, as a production head that was
 // subdivided once: a smooth surface through the original vertices, which
 // alone are scored (the new ones have no truth; they do not move in it).
@@ -305,13 +354,21 @@ void run(const BaseModel& base, const Landmarks& bl, const Case& c, const std::s
 
 }  // namespace
 
+const char* const kUsage =
+    "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,warp,warp-sym,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S] [--eyelid on|off] [--reverse-weight W] [--normal-shot-ratio R] [--landmark-in-plane W] [--closed-in-plane W] [--rim-affine W]\n";
+
 int main(int argc, char** argv) {
   std::string shared = (fs::path(FT_SOURCE_DIR) / ".." / "shared").string();
   std::vector<std::string> methods{"registration", "vertex", "cluster"};
   std::vector<std::string> cases{"dev_remesh_id", "dev_dense_id", "dev_moved"};
   std::vector<std::string> variants{"plain", "stretch", "noise"};
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
+  for (int i = 1; i < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h" || i + 1 == argc) {  // or a value left off
+      std::fprintf(a == "--help" || a == "-h" ? stdout : stderr, kUsage, argv[0]);
+      return a == "--help" || a == "-h" ? 0 : 2;
+    }
+    const std::string v = argv[i + 1];
     if (a == "--shared") shared = v;
     else if (a == "--methods") methods = split(v);
     else if (a == "--cases") cases = split(v);
@@ -353,7 +410,7 @@ int main(int argc, char** argv) {
     else if (a == "--motion-scale")
       gTuning.motionScale = v == "similarity" ? MotionScale::Similarity : v == "affine" ? MotionScale::Affine : MotionScale::Auto;
     else {
-      std::fprintf(stderr, "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S] [--eyelid on|off] [--reverse-weight W] [--normal-shot-ratio R] [--landmark-in-plane W] [--closed-in-plane W] [--rim-affine W]\n", argv[0]);
+      std::fprintf(stderr, kUsage, argv[0]);
       return 2;
     }
   }
@@ -387,6 +444,8 @@ int main(int argc, char** argv) {
           else if (step == "noise") v = noisy(v, gNoiseSeed);
           else if (step == "refined") v = refined(v);
           else if (step == "smooth") v = smooth(v);
+          else if (step == "warp") v = warped(v, gNoiseSeed, false);
+          else if (step == "warp-sym") v = warped(v, gNoiseSeed, true);
           else if (step == "zup") v = zUp(v);
           else if (step == "turned") v = turned(v);
           else if (step == "closed") v = closed(v, true, true);
