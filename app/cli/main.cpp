@@ -21,6 +21,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -575,6 +576,7 @@ int runSequence(const PairArgs& a, SequenceArgs s) {
 
 struct EvalArgs {
   std::string caseDir, predDir, json, heatmapDir, targetLandmarks;
+  std::vector<std::string> expressions;  // empty: every expression the case has truth for
   double heatmapMax = 0;  // 0: the default scale
 };
 
@@ -649,7 +651,25 @@ int runEval(const EvalArgs& a) {
     throw InputError("", "--heatmap is not available: this facetransfer was built without VTK");
 #endif
   }
-  const EvalCase c = loadEvalCase(a.caseDir);
+  EvalCase c = loadEvalCase(a.caseDir);
+  const size_t truthCount = c.expressions.size();
+  if (!a.expressions.empty()) {
+    for (const auto& name : a.expressions)
+      if (std::find(c.expressions.begin(), c.expressions.end(), name) == c.expressions.end())
+        throw InputError(c.dir + "/truth", "has no " + name + ".obj: --expressions asks for '" + name + "'");
+    std::vector<std::string> kept;
+    for (const auto& name : c.expressions)
+      if (std::find(a.expressions.begin(), a.expressions.end(), name) != a.expressions.end()) kept.push_back(name);
+    c.expressions = kept;
+  }
+  // Pooled E_rel is over every expression scored, so a missing prediction is
+  // an error, not a row left out; say how to score a subset on purpose.
+  for (const auto& name : c.expressions) {
+    const std::string file = a.predDir + "/" + name + ".obj";
+    if (!fs::exists(file))
+      throw InputError(file, "not found: the case has truth for " + name +
+                                 "; transfer it too, or score only some expressions with --expressions");
+  }
   InputGuard guard;
   for (const char* f : {"/neutral.obj", "/face_mask.txt"}) guard.add(c.dir + f);
   for (const auto& name : c.expressions) {
@@ -665,8 +685,10 @@ int runEval(const EvalArgs& a) {
   for (const auto& row : r.rows)
     std::printf("%-*s E_rel=%.3f mean_abs=%.4f p95_abs=%.4f max_abs=%.4f\n", static_cast<int>(width),
                 row.expression.c_str(), row.eRel, row.meanAbs, row.p95Abs, row.maxAbs);
-  std::printf("pooled E_rel=%.3f mean_abs=%.4f p95_abs=%.4f shapes=%zu\n", r.pooled.eRel, r.pooled.meanAbs,
+  std::printf("pooled E_rel=%.3f mean_abs=%.4f p95_abs=%.4f shapes=%zu", r.pooled.eRel, r.pooled.meanAbs,
               r.pooled.p95Abs, r.rows.size());
+  if (r.rows.size() < truthCount) std::printf(" (of the %zu the case has)", truthCount);
+  std::printf("\n");
   std::fflush(stdout);
   if (!a.json.empty()) {
     nlohmann::json j;
@@ -760,6 +782,9 @@ int main(int argc, char** argv) {
   auto* eval = app.add_subcommand("eval", "Score predictions against a ground-truth case (E_rel, as in shared/data/ict/README.md)");
   eval->add_option("--case", eArgs.caseDir, "Case folder: neutral.obj, face_mask.txt, truth/")->required();
   eval->add_option("--pred", eArgs.predDir, "Folder of <expression>.obj predictions")->required();
+  eval->add_option("--expressions", eArgs.expressions,
+                   "Score only these expressions (comma-separated; default: every one in the case's truth/)")
+      ->delimiter(',');
   eval->add_option("--json", eArgs.json, "Also write the numbers as JSON");
   auto* heatOpt = eval->add_option("--heatmap", eArgs.heatmapDir,
                                    "Also write <expression>.png here: the per-vertex error on the target's neutral, "

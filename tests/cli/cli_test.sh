@@ -15,6 +15,9 @@ check() {  # check NAME EXPECTED_CODE GREP_PATTERN -- command...
   if [ -n "$pat" ] && ! grep -q -- "$pat" "$tmp/out" "$tmp/err"; then echo "FAIL $name: no '$pat' in output"; cat "$tmp/out" "$tmp/err"; fails=$((fails+1)); return; fi
   echo "ok   $name"; passes=$((passes+1))
 }
+same() {  # same NAME A B: the two values agree
+  if [ "$2" = "$3" ]; then echo "ok   $1"; passes=$((passes+1)); else echo "FAIL $1: '$2' != '$3'"; fails=$((fails+1)); fi
+}
 B=(--base "$demo/base/neutral.obj" --base-shapes "$demo/base/shapes" --base-landmarks "$demo/base/landmarks.json")
 T=(--target "$demo/target/neutral.obj" --target-landmarks "$demo/target/landmarks.json")
 
@@ -68,13 +71,19 @@ check no-overwrite 1 "refusing to overwrite an input" -- "$ft" -q transfer "${B[
 if [ "$(md5sum < "$tmp/jawOpen.obj")" = "$sum" ]; then echo "ok   input-untouched"; passes=$((passes+1)); else echo "FAIL input modified"; fails=$((fails+1)); fi
 check transfer-all 0 "" -- "$ft" -q transfer "${B[@]}" "${T[@]}" --out-dir "$tmp/all" --glb "$tmp/all.glb"
 check eval 0 "pooled E_rel=" -- "$ft" eval --case "$demo/target" --pred "$tmp/all"
+full_jaw=$(grep '^jawOpen ' "$tmp/out" | tr -s ' ')
+# $tmp/p holds two of the case's eight: an error that says how to score a subset...
+check eval-missing 1 "p/browInnerUp_L.obj: not found: the case has truth for browInnerUp_L; transfer it too, or score only some expressions with --expressions" -- \
+  "$ft" eval --case "$demo/target" --pred "$tmp/p"
+# ...and the subset scores as the same rows of the whole case.
+check eval-subset 0 "shapes=2 (of the 8 the case has)" -- "$ft" eval --case "$demo/target" --pred "$tmp/p" --expressions jawOpen,eyeBlink_L
+same eval-subset-row "$full_jaw" "$(grep '^jawOpen ' "$tmp/out" | tr -s ' ')"
+check eval-unknown-expression 1 "truth: has no smirk.obj: --expressions asks for 'smirk'" -- \
+  "$ft" eval --case "$demo/target" --pred "$tmp/p" --expressions jawOpen,smirk
 check info-glb 0 "morph_targets: 8" -- "$ft" info "$tmp/all.glb"
 printf '{"format": "facetransfer-timeline/1", "fps": 24, "clips": [{"pose": "jawOpen", "start": 0, "end": 1}, {"pose": "mouthSmile_L", "start": 0.5, "end": 1.5}]}' > "$tmp/tl.json"
 check sequence 0 "" -- "$ft" -q sequence "${B[@]}" "${T[@]}" --timeline "$tmp/tl.json" --obj-seq "$tmp/seq" --glb "$tmp/seq.glb"
 check info-seq 0 "frames: 37" -- "$ft" info "$tmp/seq"
-same() {  # same NAME A B: the two values agree
-  if [ "$2" = "$3" ]; then echo "ok   $1"; passes=$((passes+1)); else echo "FAIL $1: '$2' != '$3'"; fails=$((fails+1)); fi
-}
 nv=$(grep -c '^v ' "$demo/target/neutral.obj")
 
 # Point caches and info on them.
