@@ -34,13 +34,21 @@ OpeningCentres centresOf(const Points& x, const std::array<OpeningRims, 3>& rims
 
 // `share` of the rotation that lays the base's line between its eye
 // openings' centres, carried by `motion`, onto the target's; the identity
-// where either face has an eye closed over.
+// where either face has an eye closed over. The line is believed only as
+// far as landmarks a few mm off could have turned the motion: on the bench
+// board's 207 rows (landmark noise, stretches, coarse targets) it disagreed
+// with the landmarks' turn by at most 1.4 degrees but on one row, while an
+// eye 4 mm higher than the other disagrees by 2.3 to 2.9 (bench variant
+// warp: 2 to 5), and there the tilt is the face's own, not its pose's.
 Eigen::Matrix3d eyeLineTurn(const OpeningCentres& base, const OpeningCentres& target, const Eigen::Matrix3d& motion,
                             double share) {
   if (share <= 0 || !base[1] || !base[2] || !target[1] || !target[2]) return Eigen::Matrix3d::Identity();
   const Eigen::AngleAxisd rest(
       Eigen::Quaterniond::FromTwoVectors(motion * (*base[2] - *base[1]), *target[2] - *target[1]));
-  return Eigen::AngleAxisd(share * rest.angle(), rest.axis()).toRotationMatrix();
+  constexpr double kBelievedDeg = 1.5, kDoubtedDeg = 2.0;  // full share up to the first, none from the second
+  const double deg = rest.angle() * 180 / M_PI;
+  const double belief = std::clamp((kDoubtedDeg - deg) / (kDoubtedDeg - kBelievedDeg), 0.0, 1.0);
+  return Eigen::AngleAxisd(share * belief * rest.angle(), rest.axis()).toRotationMatrix();
 }
 
 // `share` of the turn about the target's eye line that lays the base's line

@@ -469,6 +469,47 @@ TEST_P(IctCases, RegistrationFollowsALongerFaceBetterWithTheTargetsOwnMatches) {
   EXPECT_LE(with, 0.06);
 }
 
+// A face whose right eye sits 4 mm (on ICT's 146 mm face) higher than its
+// left: a smooth rise about the eye (radius 15% of the face length), so the
+// brow, lids and cheek round it rise with it. Its truth offsets are kept, as
+// ICT keeps them for every identity. The eyes' line then tilts ~3.5 degrees
+// against the landmarks' turn (2.3 to 2.9 degrees); that is the face, not a
+// head roll, and the motion must not turn with it. Believed in full, the
+// line turned it by half that: pooled E_rel rose by 0.018 / 0.013 / 0.020
+// (remesh / dense / moved) over the level face's. The bar is the issue's
+// for landmark noise.
+TEST_P(IctCases, AFaceWithOneEyeHigherMovesAsALevelOne) {
+  const std::string dir = test::ictDir() + "/targets/" + GetParam().name;
+  EvalCase c = loadEvalCase(dir);
+  Mesh target = readMesh(dir + "/neutral.obj");
+  const Landmarks tl = readLandmarks(dir + "/landmarks.json", target);
+  const auto at = [&](int v) { return target.positions[static_cast<size_t>(v)]; };
+  const double L = (at(tl.forehead) - at(tl.chin)).norm();
+  const Vec3 up = (at(tl.forehead) - at(tl.chin)) / L;
+  const Vec3 eye = 0.5 * (at(tl.vertex[lm::UpperRightEyelid]) + at(tl.vertex[lm::LowerRightEyelid]));
+  const double sigma = 0.15 * L;
+  Points rise(target.vertexCount());
+  for (size_t v = 0; v < rise.size(); ++v) {
+    rise[v] = 4.0 / 146.0 * L * std::exp(-(target.positions[v] - eye).squaredNorm() / (2 * sigma * sigma)) * up;
+    target.positions[v] += rise[v];
+  }
+  c.neutral = target.positions;
+  const IctBase& b = ictBase();
+  const TransferSetup setup(b.base.neutral, b.lms, target, tl, registrationSettings());
+  double err = 0, motion = 0;
+  for (const auto& e : c.expressions) {
+    Points pred = setup.transferDisplacement(b.base.poses[static_cast<size_t>(b.base.poseIndex(e))].displacement);
+    Points truth = c.truth(e);
+    for (size_t v = 0; v < pred.size(); ++v) pred[v] += target.positions[v], truth[v] += rise[v];
+    const EvalRow r = scoreExpression(c, e, truth, pred);
+    err += r.sumErr;
+    motion += r.sumMotion;
+  }
+  const double level = runCase(GetParam().name, registrationSettings()).pooled.eRel;
+  std::printf("%s, right eye 4 mm higher: pooled E_rel %.4f (level %.4f)\n", GetParam().name, err / motion, level);
+  EXPECT_LE(err / motion, level + 0.01);
+}
+
 INSTANTIATE_TEST_SUITE_P(Shared, IctCases,
                          ::testing::Values(Threshold{"dev_remesh_id", 0.16}, Threshold{"dev_dense_id", 0.08},
                                            Threshold{"dev_moved", 0.11}),

@@ -253,7 +253,10 @@ struct RegistrationParams {
   /// rows): 33 better, 2 worse (at most +0.0025, dev_remesh_id at 1500
   /// even vertices); dev_moved 0.0294 -> 0.0288, 0.92x as wide and 1.18x
   /// as long 0.0457 -> 0.0418. At 1 the plain dev_dense_id got worse
-  /// (0.0376 -> 0.0379) and the dev_moved stretches mixed. 0: off.
+  /// (0.0376 -> 0.0379) and the dev_moved stretches mixed. 0: off. Where
+  /// the line disagrees with the landmarks' turn by more than 1.5 degrees
+  /// the share fades, to none at 2: that much tilt is a face with one eye
+  /// higher than the other, not a pose (eyeLineTurn).
   double eyeLineShare = 0.5;
   /// Then it turns about the target's eye line (pitch, which that line
   /// cannot see) by this share of the way that lays the base's line from
