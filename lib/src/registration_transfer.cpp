@@ -32,22 +32,36 @@ OpeningCentres centresOf(const Points& x, const std::array<OpeningRims, 3>& rims
   return {openingCentre(x, rims[0]), openingCentre(x, rims[1]), openingCentre(x, rims[2])};
 }
 
+// A left-to-right line on each face: the base's (as the motion carries it)
+// and the target's.
+struct LinePair {
+  Vec3 base, target;
+};
+
 // `share` of the rotation that lays the base's line between its eye
 // openings' centres, carried by `motion`, onto the target's; the identity
-// where either face has an eye closed over. The line is believed only as
-// far as landmarks a few mm off could have turned the motion: on the bench
-// board's 207 rows (landmark noise, stretches, coarse targets) it disagreed
-// with the landmarks' turn by at most 1.4 degrees but on one row, while an
-// eye 4 mm higher than the other disagrees by 2.3 to 2.9 (bench variant
-// warp: 2 to 5), and there the tilt is the face's own, not its pose's.
+// where either face has an eye closed over. The line levels what the
+// landmarks misread, on the claim that the eyes are level, but a face with
+// one eye higher than the other tilts it by itself. So the line is believed
+// where it is within what landmarks a few mm off explain (on the bench
+// board's 207 rows it disagrees with their turn by at most 1.4 degrees but
+// on one row; an eye 4 mm higher: 2.3 to 2.9), or where the line between
+// the mouth's corners, turned as it says, lands on the target's (landmarks
+// all turned 3 degrees: 0.0 off; an eye 4 mm higher: 3.1 to 3.5; the
+// board's rows at 2500 vertices and more: at most 1.0).
 Eigen::Matrix3d eyeLineTurn(const OpeningCentres& base, const OpeningCentres& target, const Eigen::Matrix3d& motion,
-                            double share) {
+                            const std::optional<LinePair>& mouth, double share) {
   if (share <= 0 || !base[1] || !base[2] || !target[1] || !target[2]) return Eigen::Matrix3d::Identity();
   const Eigen::AngleAxisd rest(
       Eigen::Quaterniond::FromTwoVectors(motion * (*base[2] - *base[1]), *target[2] - *target[1]));
-  constexpr double kBelievedDeg = 1.5, kDoubtedDeg = 2.0;  // full share up to the first, none from the second
-  const double deg = rest.angle() * 180 / M_PI;
-  const double belief = std::clamp((kDoubtedDeg - deg) / (kDoubtedDeg - kBelievedDeg), 0.0, 1.0);
+  // Full belief up to the first angle, none from the second.
+  const auto fade = [](double deg, double full, double none) { return std::clamp((none - deg) / (none - full), 0.0, 1.0); };
+  double belief = fade(rest.angle() * 180 / M_PI, 1.5, 2.0);
+  if (mouth) {
+    const Vec3 from = rest.toRotationMatrix() * motion * mouth->base;
+    const double off = std::atan2(from.cross(mouth->target).norm(), from.dot(mouth->target)) * 180 / M_PI;
+    belief = std::max(belief, fade(off, 1.5, 2.5));
+  }
   return Eigen::AngleAxisd(share * belief * rest.angle(), rest.axis()).toRotationMatrix();
 }
 
@@ -181,8 +195,19 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   motionStretch_ = realStretch;
   const Eigen::Matrix3d keyTurn = keyPointTurn(realStretch, settings_.registration.fitRotationShare);
   const OpeningCentres baseCentres = centresOf(baseCommon_, baseRims), targetCentres = centresOf(targetCommon_, targetRims);
+  std::optional<LinePair> mouthLine;
+  {
+    const auto& bc = baseRims[0].corners;
+    const auto& tc = targetRims[0].corners;
+    if (bc[0] >= 0 && bc[1] >= 0 && tc[0] >= 0 && tc[1] >= 0) {
+      LinePair l{baseCommon_[static_cast<size_t>(bc[1])] - baseCommon_[static_cast<size_t>(bc[0])],
+                 targetCommon_[static_cast<size_t>(tc[1])] - targetCommon_[static_cast<size_t>(tc[0])]};
+      if ((keyTurn * stretch * l.base).dot(l.target) < 0) l.base = -l.base;
+      mouthLine = l;
+    }
+  }
   const Eigen::Matrix3d levelled =
-      eyeLineTurn(baseCentres, targetCentres, keyTurn * stretch, settings_.registration.eyeLineShare) * keyTurn;
+      eyeLineTurn(baseCentres, targetCentres, keyTurn * stretch, mouthLine, settings_.registration.eyeLineShare) * keyTurn;
   const Eigen::Matrix3d turn =
       mouthPitchTurn(baseCentres, targetCentres, levelled * stretch, settings_.registration.mouthPitchShare) * levelled;
   switch (settings_.motionScale) {

@@ -255,8 +255,9 @@ struct RegistrationParams {
   /// as long 0.0457 -> 0.0418. At 1 the plain dev_dense_id got worse
   /// (0.0376 -> 0.0379) and the dev_moved stretches mixed. 0: off. Where
   /// the line disagrees with the landmarks' turn by more than 1.5 degrees
-  /// the share fades, to none at 2: that much tilt is a face with one eye
-  /// higher than the other, not a pose (eyeLineTurn).
+  /// the share fades, to none at 2, unless the mouth's corners tilt as the
+  /// eyes do: alone, the eyes' tilt is a face with one eye higher than the
+  /// other, not a pose (eyeLineTurn).
   double eyeLineShare = 0.5;
   /// Then it turns about the target's eye line (pitch, which that line
   /// cannot see) by this share of the way that lays the base's line from
