@@ -38,6 +38,21 @@ struct LinePair {
   Vec3 base, target;
 };
 
+// The line between the mouth's corners on both faces, the base's pointing
+// the target's way once `motion` carries it; none where either face lacks
+// the corners (a mouth closed over).
+std::optional<LinePair> mouthCornerLine(const Points& base, const std::array<OpeningRims, 3>& baseRims,
+                                        const Points& target, const std::array<OpeningRims, 3>& targetRims,
+                                        const Eigen::Matrix3d& motion) {
+  const auto& bc = baseRims[0].corners;
+  const auto& tc = targetRims[0].corners;
+  if (bc[0] < 0 || bc[1] < 0 || tc[0] < 0 || tc[1] < 0) return std::nullopt;
+  LinePair l{base[static_cast<size_t>(bc[1])] - base[static_cast<size_t>(bc[0])],
+             target[static_cast<size_t>(tc[1])] - target[static_cast<size_t>(tc[0])]};
+  if ((motion * l.base).dot(l.target) < 0) l.base = -l.base;
+  return l;
+}
+
 // `share` of the rotation that lays the base's line between its eye
 // openings' centres, carried by `motion`, onto the target's; the identity
 // where either face has an eye closed over. The line levels what the
@@ -195,17 +210,8 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   motionStretch_ = realStretch;
   const Eigen::Matrix3d keyTurn = keyPointTurn(realStretch, settings_.registration.fitRotationShare);
   const OpeningCentres baseCentres = centresOf(baseCommon_, baseRims), targetCentres = centresOf(targetCommon_, targetRims);
-  std::optional<LinePair> mouthLine;
-  {
-    const auto& bc = baseRims[0].corners;
-    const auto& tc = targetRims[0].corners;
-    if (bc[0] >= 0 && bc[1] >= 0 && tc[0] >= 0 && tc[1] >= 0) {
-      LinePair l{baseCommon_[static_cast<size_t>(bc[1])] - baseCommon_[static_cast<size_t>(bc[0])],
-                 targetCommon_[static_cast<size_t>(tc[1])] - targetCommon_[static_cast<size_t>(tc[0])]};
-      if ((keyTurn * stretch * l.base).dot(l.target) < 0) l.base = -l.base;
-      mouthLine = l;
-    }
-  }
+  const std::optional<LinePair> mouthLine =
+      mouthCornerLine(baseCommon_, baseRims, targetCommon_, targetRims, keyTurn * stretch);
   const Eigen::Matrix3d levelled =
       eyeLineTurn(baseCentres, targetCentres, keyTurn * stretch, mouthLine, settings_.registration.eyeLineShare) * keyTurn;
   const Eigen::Matrix3d turn =

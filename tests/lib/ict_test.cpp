@@ -472,9 +472,9 @@ TEST_P(IctCases, RegistrationFollowsALongerFaceBetterWithTheTargetsOwnMatches) {
 // A face whose right eye sits 4 mm (on ICT's 146 mm face) higher than its
 // left: a smooth rise about the eye (radius 15% of the face length), so the
 // brow, lids and cheek round it rise with it. Its truth offsets are kept, as
-// ICT keeps them for every identity. The eyes' line then tilts ~3.5 degrees
-// against the landmarks' turn (2.3 to 2.9 degrees); that is the face, not a
-// head roll, and the motion must not turn with it. Believed in full, the
+// ICT keeps them for every identity. The eyes' line then disagrees with the
+// landmarks' turn by 2.3 to 2.9 degrees, and the mouth's corners do not tilt
+// with it; that is the face, not a head roll, and the motion must not turn. Believed in full, the
 // line turned it by half that: pooled E_rel rose by 0.018 / 0.013 / 0.020
 // (remesh / dense / moved) over the level face's. The bar is the issue's
 // for landmark noise.
