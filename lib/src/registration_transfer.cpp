@@ -58,12 +58,13 @@ std::optional<LinePair> mouthCornerLine(const Points& base, const std::array<Ope
 // where either face has an eye closed over. The line levels what the
 // landmarks misread, on the claim that the eyes are level, but a face with
 // one eye higher than the other tilts it by itself. So the line is believed
-// where it is within what landmarks a few mm off explain (on the bench
-// board's 207 rows it disagrees with their turn by at most 1.4 degrees but
-// on one row; an eye 4 mm higher: 2.3 to 2.9), or where the line between
-// the mouth's corners, turned as it says, lands on the target's (landmarks
-// all turned 3 degrees: 0.0 off; an eye 4 mm higher: 3.1 to 3.5; the
-// board's rows at 2500 vertices and more: at most 1.0).
+// where it is within what landmarks a few mm off explain (on all but one
+// of the bench board's 207 rows it disagrees with their turn by at most 1.5
+// degrees, on the 48 read out at most 1.4; an eye 4 mm higher: 2.3 to 2.9),
+// or where the line between the mouth's corners, turned as it says, lands
+// on the target's (landmarks all turned 3 degrees: 0.0 off; an eye 4 mm
+// higher: 3.1 to 3.5; the board's uncoarsened rows read out: at most 1.0,
+// at 1500 coarse vertices up to 2.2).
 Eigen::Matrix3d eyeLineTurn(const OpeningCentres& base, const OpeningCentres& target, const Eigen::Matrix3d& motion,
                             const std::optional<LinePair>& mouth, double share) {
   if (share <= 0 || !base[1] || !base[2] || !target[1] || !target[2]) return Eigen::Matrix3d::Identity();
