@@ -9,7 +9,7 @@ on the identity, so a target vertex's truth delta over the case's expressions
 is the base's delta at its true base surface point, and a predicted delta is
 (up to the motion's sizing) the base's delta at the point the transfer used.
 For each target vertex in the face mask, both points are found by least
-squares over the deltas on the base triangles within 1.5 cm of the vertex
+squares over the deltas on the base triangles within 2.5 cm of the vertex
 (the truth fits to ~1e-5 cm, so the signature is unambiguous where the face
 moves). Prints, per 1 cm band of height and four bands of x, the mean
 offset (x, y, z, in base cm) of the used point from the true one and its mean
@@ -22,6 +22,10 @@ import sys
 
 import numpy as np
 from scipy.spatial import cKDTree
+
+# Base triangles this near a target vertex (cm) are searched; 2.5 reaches
+# the true point of a face 1.4 cm from the base (bench/identity_cases.py).
+REACH = 2.5
 
 
 def read_obj(path, faces=False):
@@ -40,7 +44,7 @@ def locate(signatures, positions, base, tris, base_sig, tree):
     """The base surface point whose delta signature best matches each row."""
     out = np.zeros((len(signatures), 3))
     for k, (s, p) in enumerate(zip(signatures, positions)):
-        cand = np.array(tree.query_ball_point(p, 1.5))
+        cand = np.array(tree.query_ball_point(p, REACH))
         if len(cand) == 0:
             cand = np.array([tree.query(p)[1]])
         t = tris[cand]
