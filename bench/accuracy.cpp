@@ -355,7 +355,7 @@ void run(const BaseModel& base, const Landmarks& bl, const Case& c, const std::s
 }  // namespace
 
 const char* const kUsage =
-    "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,warp,warp-sym,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S] [--eyelid on|off] [--reverse-weight W] [--normal-shot-ratio R] [--landmark-in-plane W] [--closed-in-plane W] [--rim-affine W]\n";
+    "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,warp,warp-sym,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S] [--eyelid on|off] [--reverse-weight W] [--normal-shot-ratio R] [--landmark-in-plane W] [--closed-in-plane W] [--rim-affine W] [--rim-centres on|off]\n";
 
 int main(int argc, char** argv) {
   std::string shared = (fs::path(FT_SOURCE_DIR) / ".." / "shared").string();
@@ -385,6 +385,7 @@ int main(int argc, char** argv) {
     else if (a == "--landmark-in-plane") gTuning.registration.landmarkInPlaneWeight = std::stod(v);
     else if (a == "--closed-in-plane") gTuning.registration.closedInPlaneWeight = std::stod(v);
     else if (a == "--rim-affine") gTuning.registration.rimAffineWeight = std::stod(v);
+    else if (a == "--rim-centres") gTuning.registration.rimAffineByCentre = v == "on";
     else if (a == "--rim-reach") gTuning.registration.rimReach = std::stod(v);
     else if (a == "--stretch-snap-deg") gTuning.registration.stretchSnapDeg = std::stod(v);
     else if (a == "--stretch-read") gTuning.registration.stretchReadIterations = std::stoi(v);

@@ -488,12 +488,26 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     // A rim vertex's closest point on the target's rim says where across
     // the face the opening is, not how deep (the eye's hole is folded into
     // its socket), and stays near where the fit put it, as a surface match.
-    if (rims > 0 && useBoundary)
+    // Each opening pulls through its centre: its size and shape are the
+    // identity's, and the one map for the whole face met them at the cost
+    // of the face's sides (rimAffineByCentre).
+    if (rims > 0 && useBoundary) {
+      std::array<Vec3, 3> from{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()}, to = from;
+      std::array<double, 3> count{};
       for (size_t i = 0; i < n; ++i) {
         if (!pullsBoundary(i) || bSide[i] == NoSide) continue;
         const SurfaceHit h = nearRim(i);
-        if (h.tri >= 0) sys.addPoint(hom(B[i]), h.point, rims * acrossPart);
+        if (h.tri < 0) continue;
+        if (!prm.rimAffineByCentre) {
+          sys.addPoint(hom(B[i]), h.point, rims * acrossPart);
+          continue;
+        }
+        const size_t o = static_cast<size_t>(bSide[i] - 1) / 2;  // the mouth, the right eye, the left eye
+        from[o] += B[i], to[o] += h.point, count[o] += 1;
       }
+      for (size_t o = 0; o < 3; ++o)
+        if (count[o] > 0) sys.addPoint(hom(from[o] / count[o]), to[o] / count[o], rims * count[o] * acrossPart);
+    }
     const Eigen::Matrix<double, 4, 3> A = sys.solve();  // x' = A^T [x; 1]
     AffineMap map{A.topRows<3>().transpose(), A.row(3).transpose()};
     for (size_t i = 0; i < n; ++i) X[i] = map.linear * B[i] + map.shift;

@@ -167,6 +167,20 @@ struct RegistrationParams {
   /// better, 34 worse, mean 0.0360 -> 0.0354, worst 0.0670 -> 0.0601.
   /// 0: off.
   double rimAffineWeight = 100;
+  /// The rims pull that map through each opening's centre (the mean of its
+  /// base rim vertices onto the mean of their closest rim points, with
+  /// their summed weight), not vertex by vertex: an opening's size and
+  /// shape differ between identities more than the face's do, and the one
+  /// affine map that met them misplaced the face's sides. Identities made
+  /// from the ICT cases (bench/identity_cases.py), dev_remesh_id's offset
+  /// negated: its face's sides were 8 mm too low on the base at 1.5x, and
+  /// pooled E_rel 0.0463 -> 0.0437 (1x), 0.0812 -> 0.0773 (1.5x); the other
+  /// 18 of those 21 rows and the 207-row board within 0.0013 (mean 0.0342
+  /// -> 0.0343), the worst rise over ten landmark-noise draws unchanged
+  /// (0.0088 / 0.0054 / 0.0039). One centre for all three openings did
+  /// better on those identities (worst 0.0601) but let the noise back in
+  /// (dev_remesh_id's worst rise 0.0137), as no rims at all (0.0143).
+  bool rimAffineByCentre = true;
   /// The four lid landmarks' share of landmarkWeight. The eye openings'
   /// rims already pull the base's lids onto the target's (boundaryWeight),
   /// so a lid landmark adds little where it is right and drags the lid where
