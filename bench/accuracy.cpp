@@ -395,6 +395,7 @@ int main(int argc, char** argv) {
     else if (a == "--lid-share") gTuning.registration.lidLandmarkShare = std::stod(v);
     else if (a == "--closed-lid-share") gTuning.registration.closedLidLandmarkShare = std::stod(v);
     else if (a == "--fit-reach") gTuning.registration.fitReach = std::stod(v);
+    else if (a == "--target-reach") gTuning.registration.targetReachRatio = std::stod(v);
     else if (a == "--goal-normal-weight") gTuning.registration.goalNormalWeight = std::stod(v);
     else if (a == "--fit-rotation-share") gTuning.registration.fitRotationShare = std::stod(v);
     else if (a == "--dead-zone") gTuning.registration.motionDeadZone = std::stod(v);

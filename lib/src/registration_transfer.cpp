@@ -161,17 +161,18 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   b.lips = baseRims[0];
   t.lips = targetRims[0];
   // The fit area, by the geodesic distance to the nearest landmark that the
-  // regions already hold.
-  auto fitArea = [&](const Points& x, const Regions& regions, const std::vector<int>& keys) {
+  // regions already hold; the target's reaches further (targetReachRatio),
+  // so that the base's border always lies on target surface that pulls too.
+  auto fitArea = [&](const Points& x, const Regions& regions, const std::vector<int>& keys, double ratio) {
     std::vector<char> in;
     if (settings_.registration.fitReach <= 0) return in;
-    const double reach = settings_.registration.fitReach * faceLength(x, keys);
+    const double reach = ratio * settings_.registration.fitReach * faceLength(x, keys);
     in.resize(x.size());
     for (size_t v = 0; v < x.size(); ++v) in[v] = regions.label[v] >= 0 && regions.distance[v] <= reach;
     return in;
   };
-  b.fit = fitArea(baseCommon_, baseRegions_, baseKeyPoints_);
-  t.fit = fitArea(targetCommon_, targetRegions_, targetKeyPoints_);
+  b.fit = fitArea(baseCommon_, baseRegions_, baseKeyPoints_, 1.0);
+  t.fit = fitArea(targetCommon_, targetRegions_, targetKeyPoints_, settings_.registration.targetReachRatio);
   // The lid landmarks weigh less (lidLandmarkShare): where both faces have
   // the eye's opening its rims carry the lids, and where one is closed over
   // a lid landmark a few mm off still drags the lid more than it places it.
