@@ -161,8 +161,7 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   b.lips = baseRims[0];
   t.lips = targetRims[0];
   // The fit area, by the geodesic distance to the nearest landmark that the
-  // regions already hold; the target's reaches further (targetReachRatio),
-  // so that the base's border always lies on target surface that pulls too.
+  // regions already hold (the target's by targetReachRatio as far).
   auto fitArea = [&](const Points& x, const Regions& regions, const std::vector<int>& keys, double ratio) {
     std::vector<char> in;
     if (settings_.registration.fitReach <= 0) return in;

@@ -315,21 +315,18 @@ struct RegistrationParams {
   /// from 0.034/0.049/0.042 to 0.032/0.041/0.035 and the worst rise under
   /// landmark noise from 0.019 to 0.012 (1.0: 0.042 and 0.016; 0.7: 0.042).
   double fitReach = 0.85;
-  /// The target's fit area reaches this much further than the base's. An
-  /// identity's face takes up more or less of its head than the base's
-  /// does, so the two areas measured alike cut the faces at different
-  /// places; where the base's area ran past the target's, the base's
-  /// border pulled on target surface that did not pull back. Identities
-  /// made from the ICT cases (bench/identity_cases.py, 21 rows): mean
-  /// 0.0418 -> 0.0406, worst 0.0773 -> 0.0732; plain cases 0.0267 /
-  /// 0.0391 / 0.0279 -> 0.0260 / 0.0388 / 0.0274; the worst rise over ten
-  /// landmark-noise draws 0.0088 / 0.0054 / 0.0039 -> 0.0092 / 0.0061 /
-  /// 0.0040, with the mouth closed over (dev_dense_id) 0.0079 -> 0.0072.
-  /// Further out the gain grows and the noise comes in: at 1.2 the
-  /// identities' mean 0.0403, but the closed mouth's rise 0.0138; at 2 and
-  /// beyond (the whole target) the identities' worst 0.0560 and the plain
-  /// cases 0.0244 / 0.0363 / 0.0270, but the rise 0.0105 / 0.0106 / 0.0049.
-  double targetReachRatio = 1.1;
+  /// How much further the target's fit area reaches than the base's (1:
+  /// as far, each by its own face length). An identity's face takes up
+  /// more or less of its head than the base's, so the two cuts fall at
+  /// different places. Further on the target, pooled E_rel gains and the
+  /// blinks lose: at 1.1, identities made from the ICT cases
+  /// (bench/identity_cases.py, 21 rows) mean 0.0418 -> 0.0406, plain
+  /// cases 0.0267 / 0.0391 / 0.0279 -> 0.0260 / 0.0388 / 0.0274, but 108
+  /// of the 207 board rows blink worse by over 0.002 (22 better), and five
+  /// more dev_dense_id rows at 5000 snapped vertices with landmark noise
+  /// pass 0.15 (0.151 / 0.152); at 1.2 a closed mouth's noise rise is
+  /// 0.0138, at 2 (the whole target) the plain cases' 0.0105 / 0.0106.
+  double targetReachRatio = 1.0;
   /// Where the target is coarser than the fit by this factor (the mean
   /// length of a target vertex's edges against that of the fitted base
   /// triangle under it), a target vertex takes the fit's point straight
