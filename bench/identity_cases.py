@@ -20,7 +20,7 @@ so each truth shape moves with its neutral.
 The offset at a target vertex is its position less its true base point, which
 the truth gives: the vertex's deltas over the case's expressions are the base's
 deltas at that point, found by least squares on the base triangles within
-1.5 cm (as bench/truth_correspondence.py does). Where nothing moves in those
+1.5 cm (bench/truth_correspondence.py's search). Where nothing moves in those
 expressions (the back of the head, and the nose and temples of the cases with
 8 shapes) the point is unknown; there the offset is filled in smoothly from
 around, so the new face is still a smooth change of the case's own.
@@ -36,6 +36,8 @@ import numpy as np
 from scipy.sparse import coo_matrix, csr_matrix, diags
 from scipy.sparse.linalg import spsolve
 from scipy.spatial import cKDTree
+
+from truth_correspondence import locate
 
 
 def read_obj(path):
@@ -68,30 +70,6 @@ def frame(meta):
     return ((lambda x: c + (((x - t) / s - c) @ r) / stretch),
             (lambda d: ((d / s) @ r) / stretch),
             (lambda d: s * ((stretch * d) @ r.T)))
-
-
-def true_points(sig, pos, base, tris, base_sig, tree):
-    """Each row's true base point and how well its deltas fit there."""
-    out = np.zeros((len(sig), 3))
-    resid = np.zeros(len(sig))
-    for k, (s, p) in enumerate(zip(sig, pos)):
-        cand = np.array(tree.query_ball_point(p, 1.5))
-        if len(cand) == 0:
-            cand = np.array([tree.query(p)[1]])
-        t = tris[cand]
-        a, b, c = base_sig[t[:, 0]], base_sig[t[:, 1]], base_sig[t[:, 2]]
-        m = np.stack([b - a, c - a], axis=2)
-        mtm = np.einsum('tki,tkj->tij', m, m) + 1e-12 * np.eye(2)
-        uv = np.linalg.solve(mtm, np.einsum('tki,tk->ti', m, s - a)[..., None])[..., 0]
-        uv = np.clip(uv, 0, 1)
-        over = uv.sum(1) > 1
-        uv[over] /= uv[over].sum(1)[:, None]
-        fit = a + uv[:, :1] * (b - a) + uv[:, 1:] * (c - a)
-        err = ((fit - s) ** 2).sum(1)
-        i = np.argmin(err)
-        out[k] = np.array([1 - uv[i].sum(), uv[i, 0], uv[i, 1]]) @ base[t[i]]
-        resid[k] = np.sqrt(err[i])
-    return out, resid
 
 
 def graph_laplacian(n, tris):
@@ -150,7 +128,10 @@ class Identity:
         target = back(self.target)
         self.truth = {e: read_obj(os.path.join(self.src, 'truth', e + '.obj'))[0] for e in self.exprs}
         sig = np.concatenate([dback(self.truth[e] - self.target) for e in self.exprs], axis=1)
-        pts, resid = true_points(sig, target, base, btris, base_sig, cKDTree(base[btris].mean(1)))
+        resid = np.zeros(len(sig))
+        # The cases lie within 1.2 cm of the base; a wider search finds
+        # more false points where little moves.
+        pts = locate(sig, target, base, btris, base_sig, cKDTree(base[btris].mean(1)), resid, reach=1.5)
         size = np.linalg.norm(sig, axis=1)
         known = (size > 0.02) & (resid < 0.05 * size)
         lap = graph_laplacian(len(target), triangles(self.faces))

@@ -40,11 +40,13 @@ def read_obj(path, faces=False):
     return (np.array(verts), np.array(tris)) if faces else np.array(verts)
 
 
-def locate(signatures, positions, base, tris, base_sig, tree):
-    """The base surface point whose delta signature best matches each row."""
+def locate(signatures, positions, base, tris, base_sig, tree, residuals=None, reach=REACH):
+    """The base surface point whose delta signature best matches each row,
+    among the base triangles within `reach` of its position; with
+    `residuals` (an array as long), how far each fit stays off."""
     out = np.zeros((len(signatures), 3))
     for k, (s, p) in enumerate(zip(signatures, positions)):
-        cand = np.array(tree.query_ball_point(p, REACH))
+        cand = np.array(tree.query_ball_point(p, reach))
         if len(cand) == 0:
             cand = np.array([tree.query(p)[1]])
         t = tris[cand]
@@ -56,9 +58,12 @@ def locate(signatures, positions, base, tris, base_sig, tree):
         over = uv.sum(1) > 1
         uv[over] /= uv[over].sum(1)[:, None]
         fit = a + uv[:, :1] * (b - a) + uv[:, 1:] * (c - a)
-        i = np.argmin(((fit - s) ** 2).sum(1))
+        err = ((fit - s) ** 2).sum(1)
+        i = np.argmin(err)
         w = np.array([1 - uv[i].sum(), uv[i, 0], uv[i, 1]])
         out[k] = w @ base[t[i]]
+        if residuals is not None:
+            residuals[k] = np.sqrt(err[i])
     return out
 
 
