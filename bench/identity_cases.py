@@ -110,20 +110,34 @@ def write_obj(path, verts, faces=None):
     os.replace(tmp, path)
 
 
+class Base:
+    """The ICT base, read once for every case: its neutral, triangles, the
+    centres' tree the search needs, and its shapes as they are asked for."""
+
+    def __init__(self, ict):
+        self.dir = os.path.join(ict, 'base')
+        self.neutral, faces = read_obj(os.path.join(self.dir, 'neutral.obj'))
+        self.tris = triangles(faces)
+        self.tree = cKDTree(self.neutral[self.tris].mean(1))
+        self.deltas = {}
+
+    def signature(self, exprs):
+        for e in exprs:
+            if e not in self.deltas:
+                self.deltas[e] = read_obj(os.path.join(self.dir, 'shapes', e + '.obj'))[0] - self.neutral
+        return np.concatenate([self.deltas[e] for e in exprs], axis=1)
+
+
 class Identity:
     """One developer case: its mesh and truth, and each vertex's identity
     offset and base point (in the ICT frame)."""
 
-    def __init__(self, ict, case):
+    def __init__(self, ict, case, base):
         self.name = case
         self.src = os.path.join(ict, 'targets', case)
         self.meta = json.load(open(os.path.join(self.src, 'meta.json')))
         back, dback, self.dfwd = frame(self.meta)
         self.exprs = sorted(f[:-4] for f in os.listdir(os.path.join(self.src, 'truth')) if f.endswith('.obj'))
-        base, bfaces = read_obj(os.path.join(ict, 'base', 'neutral.obj'))
-        btris = triangles(bfaces)
-        base_sig = np.concatenate(
-            [read_obj(os.path.join(ict, 'base', 'shapes', e + '.obj'))[0] - base for e in self.exprs], axis=1)
         self.target, self.faces = read_obj(os.path.join(self.src, 'neutral.obj'))
         target = back(self.target)
         self.truth = {e: read_obj(os.path.join(self.src, 'truth', e + '.obj'))[0] for e in self.exprs}
@@ -131,7 +145,7 @@ class Identity:
         resid = np.zeros(len(sig))
         # The cases lie within 1.2 cm of the base; a wider search finds
         # more false points where little moves.
-        pts = locate(sig, target, base, btris, base_sig, cKDTree(base[btris].mean(1)), resid, reach=1.5)
+        pts = locate(sig, target, base.neutral, base.tris, base.signature(self.exprs), base.tree, resid, reach=1.5)
         size = np.linalg.norm(sig, axis=1)
         known = (size > 0.02) & (resid < 0.05 * size)
         lap = graph_laplacian(len(target), triangles(self.faces))
@@ -183,7 +197,8 @@ def main():
     if not os.path.exists(link):
         os.symlink(os.path.join(ict, 'base'), link)
     names = sorted({t.split(':')[0] for s in specs for t in s.split('+')})
-    identities = {n: Identity(ict, n) for n in names}
+    base = Base(ict)
+    identities = {n: Identity(ict, n, base) for n in names}
     for spec in specs:
         make(out, spec, identities)
 
