@@ -723,8 +723,9 @@ bool MainWindow::runOnWorker(const QString& what, const std::function<void()>& w
   }
   workerBusy_ = true;
   QApplication::setOverrideCursor(Qt::WaitCursor);
-  QFuture<QString> job = QtConcurrent::run([work]() -> QString {
+  QFuture<QString> job = QtConcurrent::run([work, gate = workerGate_]() -> QString {
     try {
+      if (gate) gate();
       work();
     } catch (const std::exception& e) {
       return QString::fromStdString(e.what());

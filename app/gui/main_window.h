@@ -61,6 +61,9 @@ public:
   /// When false, questions take their default (discard, recover, overwrite)
   /// and errors go to stderr instead of dialogs: for tests and scripts.
   void setPromptsEnabled(bool on) { prompts_ = on; }
+  // Runs on the worker before each file read; a test holds the read there
+  // until the event loop has shown it runs, which no file size can promise.
+  void setWorkerGateForTesting(std::function<void()> gate) { workerGate_ = std::move(gate); }
 
   // === Files (false and a dialog naming the file on error)
   bool openBase(const QString& mesh, const QString& shapesDir);
@@ -237,6 +240,7 @@ private:
   bool recoverWithoutAsking_ = false;
   bool syncing_ = false;
   bool workerBusy_ = false;
+  std::function<void()> workerGate_;
   bool updatingInspector_ = false;
 
   QTimer playTimer_, autosaveTimer_, autosaveDebounce_, progressPoll_;

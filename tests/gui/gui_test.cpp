@@ -38,6 +38,7 @@
 #include <QSettings>
 #include <QDoubleSpinBox>
 #include <QListWidget>
+#include <QSemaphore>
 #include <QSignalSpy>
 #include <QSpinBox>
 #include <QTextStream>
@@ -1130,19 +1131,24 @@ void GuiTest::unsavedChangesPrompt() {
 void GuiTest::openingReadsOnAWorker() {
   // While the meshes are read the event loop runs on (a 2 ms timer keeps
   // firing) and the document is untouched; it changes in one step at the end.
+  // The read waits for three ticks (or 20 s) before it starts, so a read that
+  // blocked the event loop fails here however fast or slow the machine is.
   MainWindow m;
   m.setPromptsEnabled(false);
   int ticks = 0, ticksWithBase = 0;
+  QSemaphore ticked;
+  m.setWorkerGateForTesting([&ticked] { ticked.tryAcquire(1, 20000); });
   QTimer beat;
   beat.setInterval(2);
   QObject::connect(&beat, &QTimer::timeout, [&] {
-    ++ticks;
+    if (++ticks == 3) ticked.release();
     ticksWithBase += m.project()->base() != nullptr;
   });
   beat.start();
   QVERIFY(m.openProject(QStringLiteral(FT_SOURCE_DIR "/data/demo.ftproj")));
   beat.stop();
-  QVERIFY2(ticks > 0, "the event loop stood still while the project was read");
+  m.setWorkerGateForTesting({});
+  QVERIFY2(ticks >= 3, "the event loop stood still while the project was read");
   QCOMPARE(ticksWithBase, 0);
   QVERIFY(m.project()->base() && m.project()->target());
   QVERIFY(!m.project()->isModified());
