@@ -14,6 +14,7 @@
 //                                   [--stiffness-start A] [--stiffness-end A] [--steps N]
 //                                   [--iterations N] [--landmark-weight W] [--motion-scale similarity|affine|auto]
 //                                   [--landmark-in-plane W] [--closed-in-plane W] [--rim-affine W]
+//                                   [--depth-shear W] [--depth-shear-iterations N]
 #include "facetransfer/base_model.h"
 #include "facetransfer/eval.h"
 #include "facetransfer/io.h"
@@ -355,7 +356,7 @@ void run(const BaseModel& base, const Landmarks& bl, const Case& c, const std::s
 }  // namespace
 
 const char* const kUsage =
-    "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,warp,warp-sym,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S] [--eyelid on|off] [--reverse-weight W] [--normal-shot-ratio R] [--landmark-in-plane W] [--closed-in-plane W] [--rim-affine W] [--rim-centres on|off]\n";
+    "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,warp,warp-sym,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S] [--eyelid on|off] [--reverse-weight W] [--normal-shot-ratio R] [--landmark-in-plane W] [--closed-in-plane W] [--rim-affine W] [--rim-centres on|off] [--depth-shear W] [--depth-shear-iterations N]\n";
 
 int main(int argc, char** argv) {
   std::string shared = (fs::path(FT_SOURCE_DIR) / ".." / "shared").string();
@@ -386,6 +387,8 @@ int main(int argc, char** argv) {
     else if (a == "--closed-in-plane") gTuning.registration.closedInPlaneWeight = std::stod(v);
     else if (a == "--rim-affine") gTuning.registration.rimAffineWeight = std::stod(v);
     else if (a == "--rim-centres") gTuning.registration.rimAffineByCentre = v == "on";
+    else if (a == "--depth-shear") gTuning.registration.depthShearWeight = std::stod(v);
+    else if (a == "--depth-shear-iterations") gTuning.registration.depthShearIterations = std::stoi(v);
     else if (a == "--rim-reach") gTuning.registration.rimReach = std::stod(v);
     else if (a == "--stretch-snap-deg") gTuning.registration.stretchSnapDeg = std::stod(v);
     else if (a == "--stretch-read") gTuning.registration.stretchReadIterations = std::stoi(v);

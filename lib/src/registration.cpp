@@ -6,6 +6,9 @@
 // + sum_landmarks (A B_l - T_l)^T W (A B_l - T_l)       (W: strong across the face, decaying in depth)
 // + sum_rims  (A B_r - t_r)^T P (A B_r - t_r)           (t_r: closest point of the target's rim on
 //                                                         r's side; P: across the face only)
+// Stage 1b runs it again with one more term, w |(A_prev u) . (A d)|^2 for
+// the face's depth axis d and two axes u across it: the map does not shear
+// depth into the face's plane.
 // Stage 2 then solves for a displacement U_i per base vertex, minimising
 //   alpha * sum_i |U_i - mean of its neighbours' U|^2   (bending stiffness)
 // + sum_base   w_i |B_i + U_i - c_i|^2                  (base -> target: closest point,
@@ -176,6 +179,12 @@ public:
       r_.segment<4>(4 * k) += Wg[k] * h;
     }
   }
+  /// w |J . a - value|^2 over the 12 unknowns a (a[4 k + c]: the linear
+  /// map's entry (k, c), c = 3 its shift).
+  void addLinear(const Eigen::Matrix<double, 12, 1>& J, double value, double w) {
+    N_ += w * J * J.transpose();
+    r_ += w * value * J;
+  }
   Eigen::Matrix<double, 4, 3> solve() const {
     const Eigen::Matrix<double, 12, 1> a = N_.ldlt().solve(r_);
     Eigen::Matrix<double, 4, 3> A;
@@ -201,6 +210,32 @@ Vec3 leastSpreadAxis(const Points& x, const std::vector<int>& keys) {
   }
   return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors().col(0);  // eigenvalues ascending
 }
+
+// The file axis nearest `depth` (as a face is modelled: y or z up), or
+// `depth` itself where none is within `maxDeg`.
+Vec3 snappedToAxes(const Vec3& depth, const Eigen::Matrix3d& axes, double maxDeg) {
+  Eigen::Index k = 0;
+  (axes.transpose() * depth).cwiseAbs().maxCoeff(&k);
+  const Vec3 a = axes.col(k).normalized();
+  return std::abs(a.dot(depth)) >= std::cos(maxDeg * M_PI / 180) ? a : depth;
+}
+
+// How far `linear` shears depth into the face plane: the largest |cosine|
+// between the image of `depth` and the images of two axes across it.
+double depthShear(const Eigen::Matrix3d& linear, const Vec3& depth) {
+  const Vec3 u0 = depth.unitOrthogonal(), u1 = depth.cross(u0);
+  const Vec3 d = linear * depth;
+  double worst = 0;
+  for (const Vec3& u : {u0, u1}) {
+    const Vec3 e = linear * u;
+    worst = std::max(worst, std::abs(d.dot(e)) / (d.norm() * e.norm()));
+  }
+  return worst;
+}
+
+// A depth shear (depthShear) beyond what identities show: the ICT cases'
+// affine fits shear up to 0.045 about the base's axes.
+constexpr double kClearShear = 0.06;
 
 // The key points' weight while stage 3 reads the stretch, against 1 per
 // surface match (stage 1 ends at landmarkInPlaneWeight, 300 or 1000).
@@ -469,9 +504,28 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
   // points weighing `across` along the face and `inDepth` across it, and
   // each rim vertex `rims` along it; the fit X becomes the base under the
   // new map.
-  auto affineStep = [&](double across, double inDepth, double rims) {
+  // With `unsheared` (a weight > 0), the prior of stage 1b about that axis.
+  AffineMap lastMap;
+  struct ShearPrior {
+    Vec3 depth = Vec3::UnitZ();
+    double weight = 0;
+  };
+  auto affineStep = [&](double across, double inDepth, double rims, const ShearPrior& unsheared = {}) {
     findMatches(true);
     AffineSystem sys;
+    if (unsheared.weight > 0) {
+      // (L_prev u) . (L d) = 0 for u across the plane: linear in L's image
+      // of the depth axis d, the plane's image taken from the step before.
+      const Vec3& d = unsheared.depth;
+      const Vec3 u0 = d.unitOrthogonal(), u1 = d.cross(u0);
+      for (const Vec3& u : {u0, u1}) {
+        const Vec3 image = lastMap.linear * u;
+        Eigen::Matrix<double, 12, 1> J = Eigen::Matrix<double, 12, 1>::Zero();
+        for (int k = 0; k < 3; ++k)
+          for (int c = 0; c < 3; ++c) J[4 * k + c] = image[k] * d[c];
+        sys.addLinear(J, 0.0, unsheared.weight);
+      }
+    }
     auto hom = [](const Vec3& p) { return Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0); };
     for (size_t i = 0; i < n; ++i)
       if (bOk[i])
@@ -511,6 +565,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     const Eigen::Matrix<double, 4, 3> A = sys.solve();  // x' = A^T [x; 1]
     AffineMap map{A.topRows<3>().transpose(), A.row(3).transpose()};
     for (size_t i = 0; i < n; ++i) X[i] = map.linear * B[i] + map.shift;
+    lastMap = map;
     return map;
   };
   for (int it = 0; it < prm.affineIterations; ++it) {
@@ -520,6 +575,25 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
     const double landmarkWeight = prm.landmarkWeight * std::pow(100.0, lead);
     affineStep(std::max(landmarkWeight, inPlaneWeight), landmarkWeight, rimAcross);
     report(progress, "registration", 0.2 * (it + 1) / prm.affineIterations);
+  }
+  // Stage 1b: the map does not shear depth into the face's plane. How the
+  // face's placement across it changes with depth (its sides lie ~6 cm
+  // behind its front) rests on the landmarks, which span ~3 cm of depth:
+  // moved 3 mm, they tilted the map's image of depth and slid the fit of
+  // the face's sides 2 mm up or down. A face stretched along its axes, by
+  // its identity or by hand, is not sheared so. Its axes are the base
+  // file's, or the target file's where the fit says the target was
+  // stretched along those instead (a turned head squashed in its own
+  // file): the map shears far less about them.
+  if (prm.depthShearWeight > 0 && prm.depthShearIterations > 0) {
+    ShearPrior prior{snappedToAxes(depth, bIn.fileAxes, 25), prm.depthShearWeight};
+    // A turned head's file axis may lie far from its face's depth (55
+    // degrees at most); it is only taken where it explains the shear.
+    const Vec3 targetDepth = snappedToAxes(depth, tIn.fileAxes, 90);
+    const double onBase = depthShear(lastMap.linear, prior.depth), onTarget = depthShear(lastMap.linear, targetDepth);
+    if (onBase > kClearShear && onTarget < 0.5 * onBase) prior.depth = targetDepth;
+    for (int it = 0; it < prm.depthShearIterations; ++it)
+      affineStep(std::max(prm.landmarkWeight, inPlaneWeight), prm.landmarkWeight, rimAcross, prior);
   }
   const Points B0 = X;  // the affinely aligned base: rest of the non-rigid stage
 

@@ -160,6 +160,8 @@ void TransferSetup::buildRegistrationMap(const Triangulation& bt, const Triangul
   dropOneSidedSeams(b.sides, t.sides);
   b.lips = baseRims[0];
   t.lips = targetRims[0];
+  b.fileAxes = baseFrame_.R;
+  t.fileAxes = targetFrame_.R;
   // The fit area, by the geodesic distance to the nearest landmark that the
   // regions already hold (the target's by targetReachRatio as far).
   auto fitArea = [&](const Points& x, const Regions& regions, const std::vector<int>& keys, double ratio) {

@@ -530,3 +530,83 @@ TEST(Registration, AFaceStretchedInDepthGetsTheStretchWithoutATilt) {
   EXPECT_LT(tilt, 0.01);  // under 0.6 degrees
   EXPECT_NEAR(depth, 1.3, 0.03);
 }
+
+// Landmarks misplaced up or down in proportion to their depth read as a map
+// that shears depth into the face's plane, which slides the sheet's sides
+// (z = 0) against its middle (z = 0.3) by up to k * 0.3. Stage 1b's prior
+// (depthShearWeight) keeps the map from shearing so; the target is the base
+// itself, so every vertex's true point is its own position.
+TEST(Registration, LandmarksMisplacedWithDepthDoNotShearTheFit) {
+  Landmarks bl;
+  const Mesh base = test::slitFace(30, 36, &bl);
+  const Mesh& target = base;
+  const auto keys = keyPoints(bl);
+  double meanDepth = 0;
+  for (int k : keys) meanDepth += base.positions[static_cast<size_t>(k)].z() / static_cast<double>(keys.size());
+  auto nearestTo = [&](const Vec3& goal) {
+    size_t best = 0;
+    for (size_t v = 0; v < target.vertexCount(); ++v)
+      if ((target.positions[v] - goal).norm() < (target.positions[best] - goal).norm()) best = v;
+    return static_cast<int>(best);
+  };
+  Landmarks tl = bl;
+  const double k = 0.6;
+  auto moved = [&](int v) {
+    const Vec3& p = base.positions[static_cast<size_t>(v)];
+    return nearestTo(p + Vec3(0, k * (p.z() - meanDepth), 0));
+  };
+  for (int& v : tl.vertex) v = moved(v);
+  tl.forehead = moved(tl.forehead);
+  // The lips keep their own vertices (the slit's sides name the opening).
+  tl.vertex[lm::UpperLip] = bl.vertex[lm::UpperLip];
+  tl.vertex[lm::LowerLip] = bl.vertex[lm::LowerLip];
+  tl.chin = tl.vertex[lm::Chin];
+  auto error = [&](double weight) {
+    Settings s = registration();
+    s.registration.depthShearWeight = weight;
+    const TransferSetup setup(base, bl, target, tl, s);
+    const Correspondence& c = setup.correspondence();
+    double sum = 0;
+    for (size_t v = 0; v < target.vertexCount(); ++v) {
+      Vec3 q = Vec3::Zero();
+      for (int j = 0; j < 3; ++j) q += c.weight[v][j] * base.positions[static_cast<size_t>(c.vertex[v][j])];
+      sum += (q - target.positions[v]).norm();
+    }
+    return sum / static_cast<double>(target.vertexCount());
+  };
+  const double on = error(RegistrationParams{}.depthShearWeight), off = error(0.0);
+  std::printf("mean correspondence error: prior on %.4f, off %.4f\n", on, off);
+  EXPECT_GT(off, 0.02);  // the landmarks do shear the fit without the prior
+  EXPECT_LT(on, 0.3 * off);
+}
+
+// A head turned 30 degrees in its file and then stretched 1.3x along the
+// file's depth: about the face's own axes that is a shear, and the prior
+// takes the target file's axes instead. The true point of each target
+// vertex is the base vertex it was made from.
+TEST(Registration, AHeadStretchedAlongItsFilesTurnedAxesKeepsItsShear) {
+  Landmarks bl;
+  const Mesh base = test::slitFace(30, 36, &bl);
+  Mesh target = base;
+  const Eigen::Matrix3d turn = rotation(0, 30);
+  for (Vec3& p : target.positions) {
+    p = turn * p;
+    p.z() *= 1.3;
+  }
+  auto error = [&](double weight) {
+    Settings s = registration();
+    s.registration.depthShearWeight = weight;
+    const TransferSetup setup(base, bl, target, bl, s);
+    const Correspondence& c = setup.correspondence();
+    double sum = 0;
+    for (size_t v = 0; v < target.vertexCount(); ++v) {
+      Vec3 q = Vec3::Zero();
+      for (int j = 0; j < 3; ++j) q += c.weight[v][j] * base.positions[static_cast<size_t>(c.vertex[v][j])];
+      sum += (q - base.positions[v]).norm();
+    }
+    return sum / static_cast<double>(target.vertexCount());
+  };
+  const double on = error(RegistrationParams{}.depthShearWeight), off = error(0.0);
+  std::printf("mean correspondence error: prior on %.4f, off %.4f\n", on, off);
+  EXPECT_LT(on, 1.2 * off + 0.002);
+}

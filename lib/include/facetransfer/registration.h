@@ -181,6 +181,25 @@ struct RegistrationParams {
   /// better on those identities (worst 0.0601) but let the noise back in
   /// (dev_remesh_id's worst rise 0.0137), as no rims at all (0.0143).
   bool rimAffineByCentre = true;
+  /// Weight of stage 1b's prior that the affine map does not shear depth
+  /// into the face's plane: the image of the face's depth axis stays
+  /// perpendicular to the image of its plane (registration.cpp). Without
+  /// it that shear rested on the landmarks, whose depth spans ~3 cm while
+  /// the face's sides lie ~6 cm behind its front: on an identity made from
+  /// dev_remesh_id's offset negated (bench/identity_cases.py) the fit of
+  /// the sides was 2-3 mm too high, 5 mm with the landmarks moved 3 mm.
+  /// The true maps of the ICT cases (from their truth) shear at most 0.01.
+  /// At 1000 against 0: that identity 0.0437 -> 0.0330 and its worst rise
+  /// over ten landmark-noise draws 0.0150 -> 0.0059; the 21 made identities
+  /// mean 0.0418 -> 0.0390, worst 0.0773 -> 0.0594; the 207-row board 117
+  /// rows better, 16 worse (by at most 0.0031), mean 0.0343 -> 0.0335, worst
+  /// 0.0627 -> 0.0608; the plain cases 0.0267 / 0.0391 / 0.0279 -> 0.0266 /
+  /// 0.0379 / 0.0267, their worst noise rise 0.0088 / 0.0054 / 0.0039 ->
+  /// 0.0088 / 0.0053 / 0.0046. At 300 the made identity's rise is 0.0089.
+  /// 0: off.
+  double depthShearWeight = 1000;
+  /// Affine iterations under that prior, after stage 1's.
+  int depthShearIterations = 4;
   /// The four lid landmarks' share of landmarkWeight. The eye openings'
   /// rims already pull the base's lids onto the target's (boundaryWeight),
   /// so a lid landmark adds little where it is right and drags the lid where
@@ -359,6 +378,9 @@ struct RegistrationInput {
   std::vector<char> fit;
   /// The mouth's rims (openingRims), for lipArcShare; empty: none.
   OpeningRims lips;
+  /// The model file's axes in the common frame (columns): a face is
+  /// modelled, and stretched, along them (depthShearWeight).
+  Eigen::Matrix3d fileAxes = Eigen::Matrix3d::Identity();
 };
 
 struct Registration {
