@@ -531,6 +531,28 @@ TEST(Registration, AFaceStretchedInDepthGetsTheStretchWithoutATilt) {
   EXPECT_NEAR(depth, 1.3, 0.03);
 }
 
+namespace {
+
+// A target made from the base vertex by vertex (same count and order):
+// the mean distance of each target vertex's base point, under stage 1b's
+// prior at `shearWeight`, from the base vertex it was made from.
+double madeFromTheBaseError(const Mesh& base, const Landmarks& bl, const Mesh& target, const Landmarks& tl,
+                            double shearWeight) {
+  Settings s = registration();
+  s.registration.depthShearWeight = shearWeight;
+  const TransferSetup setup(base, bl, target, tl, s);
+  const Correspondence& c = setup.correspondence();
+  double sum = 0;
+  for (size_t v = 0; v < target.vertexCount(); ++v) {
+    Vec3 q = Vec3::Zero();
+    for (int j = 0; j < 3; ++j) q += c.weight[v][j] * base.positions[static_cast<size_t>(c.vertex[v][j])];
+    sum += (q - base.positions[v]).norm();
+  }
+  return sum / static_cast<double>(target.vertexCount());
+}
+
+}  // namespace
+
 // Landmarks misplaced up or down in proportion to their depth read as a map
 // that shears depth into the face's plane, which slides the sheet's sides
 // (z = 0) against its middle (z = 0.3) by up to k * 0.3. Stage 1b's prior
@@ -561,20 +583,8 @@ TEST(Registration, LandmarksMisplacedWithDepthDoNotShearTheFit) {
   tl.vertex[lm::UpperLip] = bl.vertex[lm::UpperLip];
   tl.vertex[lm::LowerLip] = bl.vertex[lm::LowerLip];
   tl.chin = tl.vertex[lm::Chin];
-  auto error = [&](double weight) {
-    Settings s = registration();
-    s.registration.depthShearWeight = weight;
-    const TransferSetup setup(base, bl, target, tl, s);
-    const Correspondence& c = setup.correspondence();
-    double sum = 0;
-    for (size_t v = 0; v < target.vertexCount(); ++v) {
-      Vec3 q = Vec3::Zero();
-      for (int j = 0; j < 3; ++j) q += c.weight[v][j] * base.positions[static_cast<size_t>(c.vertex[v][j])];
-      sum += (q - target.positions[v]).norm();
-    }
-    return sum / static_cast<double>(target.vertexCount());
-  };
-  const double on = error(RegistrationParams{}.depthShearWeight), off = error(0.0);
+  const double on = madeFromTheBaseError(base, bl, target, tl, RegistrationParams{}.depthShearWeight);
+  const double off = madeFromTheBaseError(base, bl, target, tl, 0.0);
   std::printf("mean correspondence error: prior on %.4f, off %.4f\n", on, off);
   EXPECT_GT(off, 0.02);  // the landmarks do shear the fit without the prior
   EXPECT_LT(on, 0.3 * off);
@@ -593,20 +603,8 @@ TEST(Registration, AHeadStretchedAlongItsFilesTurnedAxesKeepsItsShear) {
     p = turn * p;
     p.z() *= 1.3;
   }
-  auto error = [&](double weight) {
-    Settings s = registration();
-    s.registration.depthShearWeight = weight;
-    const TransferSetup setup(base, bl, target, bl, s);
-    const Correspondence& c = setup.correspondence();
-    double sum = 0;
-    for (size_t v = 0; v < target.vertexCount(); ++v) {
-      Vec3 q = Vec3::Zero();
-      for (int j = 0; j < 3; ++j) q += c.weight[v][j] * base.positions[static_cast<size_t>(c.vertex[v][j])];
-      sum += (q - base.positions[v]).norm();
-    }
-    return sum / static_cast<double>(target.vertexCount());
-  };
-  const double on = error(RegistrationParams{}.depthShearWeight), off = error(0.0);
+  const double on = madeFromTheBaseError(base, bl, target, bl, RegistrationParams{}.depthShearWeight);
+  const double off = madeFromTheBaseError(base, bl, target, bl, 0.0);
   std::printf("mean correspondence error: prior on %.4f, off %.4f\n", on, off);
   EXPECT_LT(on, 1.2 * off + 0.002);
 }
