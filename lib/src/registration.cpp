@@ -220,13 +220,18 @@ Vec3 snappedToAxes(const Vec3& depth, const Eigen::Matrix3d& axes, double maxDeg
   return std::abs(a.dot(depth)) >= std::cos(maxDeg * M_PI / 180) ? a : depth;
 }
 
+// Two unit axes across `depth` (the face's plane), at right angles.
+std::array<Vec3, 2> acrossAxes(const Vec3& depth) {
+  const Vec3 u0 = depth.unitOrthogonal();
+  return {u0, depth.cross(u0)};
+}
+
 // How far `linear` shears depth into the face plane: the largest |cosine|
-// between the image of `depth` and the images of two axes across it.
+// between the image of `depth` and the images of the axes across it.
 double depthShear(const Eigen::Matrix3d& linear, const Vec3& depth) {
-  const Vec3 u0 = depth.unitOrthogonal(), u1 = depth.cross(u0);
   const Vec3 d = linear * depth;
   double worst = 0;
-  for (const Vec3& u : {u0, u1}) {
+  for (const Vec3& u : acrossAxes(depth)) {
     const Vec3 e = linear * u;
     worst = std::max(worst, std::abs(d.dot(e)) / (d.norm() * e.norm()));
   }
@@ -517,8 +522,7 @@ Registration registerBaseToTarget(const RegistrationInput& bIn, const Registrati
       // (L_prev u) . (L d) = 0 for u across the plane: linear in L's image
       // of the depth axis d, the plane's image taken from the step before.
       const Vec3& d = unsheared.depth;
-      const Vec3 u0 = d.unitOrthogonal(), u1 = d.cross(u0);
-      for (const Vec3& u : {u0, u1}) {
+      for (const Vec3& u : acrossAxes(d)) {
         const Vec3 image = lastMap.linear * u;
         Eigen::Matrix<double, 12, 1> J = Eigen::Matrix<double, 12, 1>::Zero();
         for (int k = 0; k < 3; ++k)
