@@ -36,10 +36,11 @@ add_library(facetransfer_core STATIC
 )
 target_include_directories(facetransfer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(facetransfer_core PRIVATE -Wall -Wextra)
-# OpenMesh's own headers trip this warning when its readers are instantiated.
-set_source_files_properties(src/mesh_io.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+# OpenMesh's own headers trip this GCC warning when its readers are
+# instantiated (clang, which builds the sanitized tests, has no such option).
+set_source_files_properties(src/mesh_io.cpp PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 # Boost's max-flow the same, in the one file that uses it.
-set_source_files_properties(src/min_cut.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+set_source_files_properties(src/min_cut.cpp PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 target_include_directories(facetransfer_core PRIVATE ${CHOLMOD_INCLUDE_DIR})

@@ -25,12 +25,14 @@ lap "ctest"
 bash packaging/test-package.sh build
 lap "package"
 
-# The sanitized run: -O1 keeps the build short and the stacks readable. The
+# The sanitized run: -O1 keeps the build short and the stacks readable, and
+# clang (which the fuzzers need anyway) builds it in half GCC's time. The
 # interop tests (Blender, glTF-Validator) are left out here: they time other
 # programs reading our files, ~160 s under ASan, while the CLI runs that write
 # those files are in cli_contract, which does run sanitized.
 # Leaks count as failures (LeakSanitizer is on by default with ASan).
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+cmake -S . -B build-asan -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DFACETRANSFER_SANITIZE=ON -DFACETRANSFER_BUILD_GUI=OFF >/dev/null
 cmake --build build-asan -j2
 lap "asan build"

@@ -17,7 +17,9 @@ gtest_discover_tests(ft_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES T
 # The command-line contract, run against the built tool and the demo data.
 add_test(NAME cli_contract
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:facetransfer> ${CMAKE_SOURCE_DIR})
-set_tests_properties(cli_contract PROPERTIES TIMEOUT 300)
+# The longest test (125 s under ASan): a fresh clone has no timings for ctest
+# to order by, so the cost says to start it first, beside the others.
+set_tests_properties(cli_contract PROPERTIES TIMEOUT 300 COST 1000)
 
 # data/demo is what tools/make_demo writes, byte for byte.
 add_test(NAME demo_data_reproducible
