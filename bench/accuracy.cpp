@@ -8,13 +8,7 @@
 // "warp-sym") reshaped as another identity would be.
 // Prints one row per case, variant and method. Not part of ctest.
 //
-//   build/bin/facetransfer_accuracy [--shared DIR] [--methods registration,vertex,cluster]
-//                                   [--cases a,b] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,warp,warp-sym,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR]
-//                                   [--noise-only k,..]  (key points the noise moves: 0-13 landmarks, 14 forehead, 15 chin)
-//                                   [--stiffness-start A] [--stiffness-end A] [--steps N]
-//                                   [--iterations N] [--landmark-weight W] [--motion-scale similarity|affine|auto]
-//                                   [--landmark-in-plane W] [--closed-in-plane W] [--rim-affine W]
-//                                   [--depth-shear W] [--depth-shear-iterations N]
+//   build/bin/facetransfer_accuracy --help   lists the variants and every tuning flag
 #include "facetransfer/base_model.h"
 #include "facetransfer/eval.h"
 #include "facetransfer/io.h"
@@ -356,7 +350,22 @@ void run(const BaseModel& base, const Landmarks& bl, const Case& c, const std::s
 }  // namespace
 
 const char* const kUsage =
-    "usage: %s [--shared DIR] [--methods m,..] [--cases c,..] [--variants plain,stretch,stretch-xy,stretch-x,stretch-z,scale=AxBxC,noise,refined,smooth,coarse,coarse-even,coarse-snap,coarse-even-snap,closed,closed-eyes,closed-mouth,warp,warp-sym,zup,turned,a+b] [--noise-seed N] [--coarse-vertices N] [--dump DIR] [--noise-only k,..] [--fit-reach R] [--goal-normal-weight W] [--fit-rotation-share S] [--eyelid on|off] [--reverse-weight W] [--normal-shot-ratio R] [--landmark-in-plane W] [--closed-in-plane W] [--rim-affine W] [--rim-centres on|off] [--depth-shear W] [--depth-shear-iterations N]\n";
+    "usage: %s [--shared DIR] [--methods registration,vertex,cluster] [--cases c,..] [--variants v,..]\n"
+    "  variants: plain stretch stretch-xy stretch-x stretch-z scale=AxBxC noise refined smooth coarse\n"
+    "            coarse-even coarse-snap coarse-even-snap closed closed-eyes closed-mouth warp warp-sym\n"
+    "            zup turned, or several joined by + (applied left to right)\n"
+    "  variant settings: --noise-seed N  --noise-only k,.. (0-13 landmarks, 14 forehead, 15 chin)\n"
+    "            --coarse-vertices N  --dump DIR (each variant case written as a case folder)\n"
+    "  registration (RegistrationParams, registration.h):\n"
+    "    stage 1: --affine-iterations N --landmark-in-plane W --closed-in-plane W --rim-affine W\n"
+    "             --rim-centres on|off --depth-shear W --depth-shear-iterations N --target-term W\n"
+    "    stage 2: --stiffness-start A --stiffness-end A --steps N --iterations N --landmark-weight W\n"
+    "             --landmark-decay D --boundary-weight W --rim-reach R --reverse-weight W\n"
+    "             --goal-normal-weight W --lip-arc-share S --lid-share S --closed-lid-share S\n"
+    "             --fit-reach R --target-reach R --normal-shot-ratio R\n"
+    "    motion:  --stretch-read N --stretch-snap-deg D --eye-line-share S --mouth-pitch-share S\n"
+    "             --fit-rotation-share S --dead-zone D --full-at F --raw-map on|off\n"
+    "             --motion-scale similarity|affine|auto --eyelid on|off\n";
 
 int main(int argc, char** argv) {
   std::string shared = (fs::path(FT_SOURCE_DIR) / ".." / "shared").string();
