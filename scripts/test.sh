@@ -26,7 +26,8 @@ bash packaging/test-package.sh build
 lap "package"
 
 # The sanitized run: -O1 keeps the build short and the stacks readable, and
-# clang (which the fuzzers need anyway) builds it in half GCC's time. The
+# clang (which the fuzzers need anyway) builds it in 60% of GCC's time
+# (239 s against 405 s on two cores). The
 # interop tests (Blender, glTF-Validator) are left out here: they time other
 # programs reading our files, ~160 s under ASan, while the CLI runs that write
 # those files are in cli_contract, which does run sanitized.
