@@ -99,21 +99,12 @@ std::vector<std::array<int, 3>> reopened(const Mesh& m, const Landmarks& l) {
   return reopenClosedOpenings(m.positions, tris, rep, keys, openingRims(m.positions, tris, rep, keys), baseOpenings());
 }
 
-// The vertex nearest p.
-int nearestVertex(const Mesh& m, const Vec3& p) {
-  int best = 0;
-  for (size_t v = 0; v < m.vertexCount(); ++v)
-    if ((m.positions[v] - p).squaredNorm() < (m.positions[static_cast<size_t>(best)] - p).squaredNorm())
-      best = static_cast<int>(v);
-  return best;
-}
-
 // The right lid landmarks moved to the vertices nearest 3 mm above them (the
 // demo is in cm): the eye's middle moves by as much.
 Landmarks lidsRaised(const Mesh& m, Landmarks l) {
   const Vec3 up = (m.positions[static_cast<size_t>(l.forehead)] - m.positions[static_cast<size_t>(l.chin)]).normalized();
   for (int k : {lm::UpperRightEyelid, lm::LowerRightEyelid})
-    l.vertex[static_cast<size_t>(k)] = nearestVertex(m, m.positions[static_cast<size_t>(l.vertex[static_cast<size_t>(k)])] + 0.3 * up);
+    l.vertex[static_cast<size_t>(k)] = test::nearestVertex(m, m.positions[static_cast<size_t>(l.vertex[static_cast<size_t>(k)])] + 0.3 * up);
   return l;
 }
 

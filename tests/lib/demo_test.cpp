@@ -88,14 +88,7 @@ TEST(Demo, FastMarchingRegionsAgreeWithExactGeodesics) {
 // Each landmark and scale point of `l` moved to the vertex of `m` nearest
 // where `move` takes it: landmarks placed off in one consistent way.
 Landmarks landmarksMoved(const Mesh& m, const Landmarks& l, const std::function<Vec3(const Vec3&)>& move) {
-  auto nearest = [&](int v) {
-    const Vec3 goal = move(m.positions[static_cast<size_t>(v)]);
-    int best = v;
-    for (size_t u = 0; u < m.vertexCount(); ++u)
-      if ((m.positions[u] - goal).squaredNorm() < (m.positions[static_cast<size_t>(best)] - goal).squaredNorm())
-        best = static_cast<int>(u);
-    return best;
-  };
+  auto nearest = [&](int v) { return test::nearestVertex(m, move(m.positions[static_cast<size_t>(v)]), v); };
   Landmarks out = l;
   for (int& v : out.vertex) v = nearest(v);
   out.forehead = nearest(out.forehead);
@@ -214,11 +207,7 @@ TEST(Demo, TheOpeningsRimsHoldTheFitWhereTheLandmarksAreOff) {
     const TransferSetup setup(b.neutral, bl, b.neutral, tl, s);
     const Correspondence& c = setup.correspondence();
     double sum = 0;
-    for (size_t j = 0; j < c.size(); ++j) {
-      Vec3 p = Vec3::Zero();
-      for (size_t k = 0; k < 3; ++k) p += c.weight[j][k] * x[static_cast<size_t>(c.vertex[j][k])];
-      sum += (p - x[j]).norm();
-    }
+    for (size_t j = 0; j < c.size(); ++j) sum += (test::basePoint(c, x, j) - x[j]).norm();
     return sum / static_cast<double>(c.size()) / mm;
   };
   const RegistrationParams defaults;

@@ -264,11 +264,7 @@ TEST(SnapStretchAxes, TheFirstFrameWithAnAxisInReachWinsAndTwoAxesStayOrthogonal
 // Mean distance from each target vertex's base point to the true one.
 double correspondenceError(const SlitPair& p, const Correspondence& c) {
   double sum = 0;
-  for (size_t v = 0; v < c.size(); ++v) {
-    Vec3 q = Vec3::Zero();
-    for (int k = 0; k < 3; ++k) q += c.weight[v][k] * p.base.positions[static_cast<size_t>(c.vertex[v][k])];
-    sum += (q - p.flatTarget.positions[v]).norm();
-  }
+  for (size_t v = 0; v < c.size(); ++v) sum += (test::basePoint(c, p.base.positions, v) - p.flatTarget.positions[v]).norm();
   return sum / static_cast<double>(c.size());
 }
 
@@ -301,9 +297,7 @@ TEST(Registration, TheLipsCorrespondByTheirLength) {
     int count = 0;
     for (size_t v = 0; v < c.size(); ++v) {
       if (!up[v] && !low[v]) continue;
-      Vec3 q = Vec3::Zero();
-      for (int k = 0; k < 3; ++k) q += c.weight[v][k] * p.base.positions[static_cast<size_t>(c.vertex[v][k])];
-      sum += (q - p.flatTarget.positions[v]).norm(), ++count;
+      sum += (test::basePoint(c, p.base.positions, v) - p.flatTarget.positions[v]).norm(), ++count;
     }
     return sum / count;
   };
@@ -485,11 +479,7 @@ TEST(Registration, ANeckOutsideTheFitAreaFollowsTheFace) {
   s.registration.fitReach = 0.3;
   const TransferSetup setup(base, p.bl, target, p.tl, s);
   const Correspondence& c = setup.correspondence();
-  auto basePoint = [&](size_t v) {
-    Vec3 q = Vec3::Zero();
-    for (int k = 0; k < 3; ++k) q += c.weight[v][k] * base.positions[static_cast<size_t>(c.vertex[v][k])];
-    return q;
-  };
+  auto basePoint = [&](size_t v) { return test::basePoint(c, base.positions, v); };
   double faceError = 0;
   for (size_t v = 0; v < p.flatTarget.vertexCount(); ++v) faceError += (basePoint(v) - p.flatTarget.positions[v]).norm();
   EXPECT_LT(faceError / static_cast<double>(p.flatTarget.vertexCount()), 0.03);
@@ -543,11 +533,7 @@ double madeFromTheBaseError(const Mesh& base, const Landmarks& bl, const Mesh& t
   const TransferSetup setup(base, bl, target, tl, s);
   const Correspondence& c = setup.correspondence();
   double sum = 0;
-  for (size_t v = 0; v < target.vertexCount(); ++v) {
-    Vec3 q = Vec3::Zero();
-    for (int j = 0; j < 3; ++j) q += c.weight[v][j] * base.positions[static_cast<size_t>(c.vertex[v][j])];
-    sum += (q - base.positions[v]).norm();
-  }
+  for (size_t v = 0; v < target.vertexCount(); ++v) sum += (test::basePoint(c, base.positions, v) - base.positions[v]).norm();
   return sum / static_cast<double>(target.vertexCount());
 }
 
@@ -565,17 +551,11 @@ TEST(Registration, LandmarksMisplacedWithDepthDoNotShearTheFit) {
   const auto keys = keyPoints(bl);
   double meanDepth = 0;
   for (int k : keys) meanDepth += base.positions[static_cast<size_t>(k)].z() / static_cast<double>(keys.size());
-  auto nearestTo = [&](const Vec3& goal) {
-    size_t best = 0;
-    for (size_t v = 0; v < target.vertexCount(); ++v)
-      if ((target.positions[v] - goal).norm() < (target.positions[best] - goal).norm()) best = v;
-    return static_cast<int>(best);
-  };
   Landmarks tl = bl;
   const double k = 0.6;
   auto moved = [&](int v) {
     const Vec3& p = base.positions[static_cast<size_t>(v)];
-    return nearestTo(p + Vec3(0, k * (p.z() - meanDepth), 0));
+    return test::nearestVertex(target, p + Vec3(0, k * (p.z() - meanDepth), 0));
   };
   for (int& v : tl.vertex) v = moved(v);
   tl.forehead = moved(tl.forehead);

@@ -132,6 +132,20 @@ std::vector<int> identity(size_t n) {
   return r;
 }
 
+Vec3 basePoint(const Correspondence& c, const Points& base, size_t v) {
+  Vec3 q = Vec3::Zero();
+  for (size_t k = 0; k < 3; ++k) q += c.weight[v][k] * base[static_cast<size_t>(c.vertex[v][k])];
+  return q;
+}
+
+int nearestVertex(const Mesh& m, const Vec3& p, int preferred) {
+  int best = preferred;
+  for (size_t v = 0; v < m.vertexCount(); ++v)
+    if ((m.positions[v] - p).squaredNorm() < (m.positions[static_cast<size_t>(best)] - p).squaredNorm())
+      best = static_cast<int>(v);
+  return best;
+}
+
 Landmarks jittered(const Mesh& target, Landmarks l, unsigned seed) {
   const auto& P = target.positions;
   const double r = 3.0 / 146.0 * (P[static_cast<size_t>(l.forehead)] - P[static_cast<size_t>(l.chin)]).norm();

@@ -74,6 +74,14 @@ std::vector<int> identity(size_t n);
 /// landmark noise, drawn by `seed`.
 Landmarks jittered(const Mesh& target, Landmarks l, unsigned seed);
 
+/// Target vertex v's point on the base under c: its base triangle's
+/// vertices by their weights.
+Vec3 basePoint(const Correspondence& c, const Points& base, size_t v);
+
+/// The vertex of m nearest p; on a tie (coincident copies) the lowest index,
+/// or `preferred` where it is among the nearest.
+int nearestVertex(const Mesh& m, const Vec3& p, int preferred = 0);
+
 /// A random permutation of 0..n-1 (fixed seed).
 std::vector<int> permutation(size_t n, unsigned seed);
 
